@@ -1,0 +1,78 @@
+"""Conversions between the pure design model and the jump_msgs_defs messages (no rclpy)."""
+
+from __future__ import annotations
+
+import math
+
+from jump_msgs_defs.msg import Design as DesignMsg
+from jump_msgs_defs.msg import DesignConstants
+
+from jump_design_pkg import model
+
+# Design message field -> model.Design attribute (which is also the JSON key).
+DESIGN_FIELDS: dict[str, str] = {
+    "jump_rate": "J_hat", "mass_rate": "m_hat", "force_mass_rate": "F_hat",
+    "loss_coefficient": "e_los", "actuator_mass_ratio": "rho_act", "leg_length": "l",
+    "stroke": "l_acc", "leg_diameter": "d", "body_mass": "m_b", "leg_mass": "m_l",
+    "frame_mass": "m_fra", "actuator_mass": "m_act", "total_mass": "M", "force": "F",
+    "design_load": "P", "buckling_load": "P_buc", "leg_axial_stiffness": "k_leg",
+    "stroke_velocity": "v_acc", "jump_velocity": "v_jum", "predicted_h_max": "h_max",
+    "stroke_time": "t_acc", "peak_power": "power_peak", "energy": "energy",
+    "specific_power": "specific_power",
+}
+
+# DesignConstants field -> JSON key (E is upper case in the model's notation).
+CONSTANT_KEYS: dict[str, str] = {"k_loa": "k_loa", "k_act": "k_act", "n": "n",
+                                 "rho_fra": "rho_fra", "e": "E", "lacc_ratio": "lacc_ratio",
+                                 "g": "g"}
+
+# Units of the JSON keys, for tables.
+UNITS: dict[str, str] = {
+    "J_hat": "-", "m_hat": "-", "F_hat": "-", "e_los": "-", "rho_act": "-", "l": "m",
+    "l_acc": "m", "d": "m", "m_b": "kg", "m_l": "kg", "m_fra": "kg", "m_act": "kg", "M": "kg",
+    "F": "N", "P": "N", "P_buc": "N", "k_leg": "N/m", "v_acc": "m/s", "v_jum": "m/s",
+    "h_max": "m", "t_acc": "s", "power_peak": "W", "energy": "J", "specific_power": "W/kg",
+    "k_loa": "-", "k_act": "-", "n": "-", "rho_fra": "kg/m^3", "E": "N/m^2",
+    "lacc_ratio": "-", "g": "m/s^2",
+}
+
+
+def constants_to_msg(c: model.Constants) -> DesignConstants:
+    """Fill a DesignConstants message from model constants."""
+    return DesignConstants(**{field: float(getattr(c, field)) for field in CONSTANT_KEYS})
+
+
+def constants_from_msg(msg: DesignConstants, defaults: model.Constants) -> model.Constants:
+    """Model constants from a request message: a 0 field takes the default's value."""
+    values = {}
+    for field in CONSTANT_KEYS:
+        value = float(getattr(msg, field))
+        values[field] = getattr(defaults, field) if value == 0.0 else value
+    return model.Constants(**values)
+
+
+def design_to_msg(design: model.Design, objective: int, design_id: str) -> DesignMsg:
+    """Fill a Design message from a scalar model design."""
+    msg = DesignMsg(design_id=design_id, mass_rate_optimal=objective != 0,
+                    mass_rate_objective=objective,
+                    constants=constants_to_msg(design.constants))
+    for field, attr in DESIGN_FIELDS.items():
+        setattr(msg, field, float(getattr(design, attr)))
+    return msg
+
+
+def design_msg_to_dict(msg: DesignMsg) -> dict:
+    """The design as one flat JSON-ready dict in SI units, keyed by the model's symbols."""
+    out: dict = {"design_id": msg.design_id, "mass_rate_optimal": bool(msg.mass_rate_optimal),
+                 "mass_rate_objective": int(msg.mass_rate_objective)}
+    for field, key in DESIGN_FIELDS.items():
+        out[key] = float(getattr(msg, field))
+    for field, key in CONSTANT_KEYS.items():
+        out[key] = float(getattr(msg.constants, field))
+    return out
+
+
+def design_msg_is_finite(msg: DesignMsg) -> bool:
+    """True when every number of the design message is finite."""
+    return all(math.isfinite(v) for k, v in design_msg_to_dict(msg).items()
+               if isinstance(v, float))

@@ -1,0 +1,98 @@
+"""The design-service node: answers ComputeDesign requests from the pure design model."""
+
+from __future__ import annotations
+
+import dataclasses
+import uuid
+
+import rclpy
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from jump_msgs_defs.msg import Design as DesignMsg
+from jump_msgs_defs.srv import ComputeDesign
+
+from jump_design_pkg import convert, model
+from jump_design_pkg.qos import LATCHED_DESIGN
+
+DESIGN_SERVICE = "/jump/compute_design"
+DESIGN_TOPIC = "/jump/design"
+
+
+def new_design_id() -> str:
+    """A short id, unique across nodes and restarts, that pairs a design with its jump."""
+    return uuid.uuid4().hex[:12]
+
+
+class DesignNode(Node):
+    """Serves the two-mass design model; the design constants are ROS parameters."""
+
+    def __init__(self) -> None:
+        super().__init__("design_node")
+        defaults = model.Constants()
+        for name, (low, high) in model.CONSTANT_RANGES.items():
+            self.declare_parameter(name, float(getattr(defaults, name)), ParameterDescriptor(
+                description=model.CONSTANT_DESCRIPTIONS[name],
+                floating_point_range=[FloatingPointRange(from_value=low, to_value=high)]))
+        self.add_on_set_parameters_callback(self._check_parameters)
+        self._publisher = self.create_publisher(DesignMsg, DESIGN_TOPIC, LATCHED_DESIGN)
+        self._service = self.create_service(ComputeDesign, DESIGN_SERVICE, self._on_request)
+        self.get_logger().info(f"serving {DESIGN_SERVICE}, publishing {DESIGN_TOPIC}")
+
+    def _check_parameters(self, params) -> SetParametersResult:
+        """Refuse design constants that are not floating point (ranges are checked by rclpy)."""
+        for param in params:
+            if param.name in model.CONSTANT_RANGES and not isinstance(param.value, float):
+                return SetParametersResult(successful=False, reason=(
+                    f"{param.name}: must be a floating-point number [{model.CONSTANT_UNITS[param.name]}]"))
+        return SetParametersResult(successful=True)
+
+    def constants(self) -> model.Constants:
+        """The design constants currently set as parameters."""
+        return model.Constants(**{f.name: self.get_parameter(f.name).value
+                                  for f in dataclasses.fields(model.Constants)})
+
+    def _on_request(self, request: ComputeDesign.Request,
+                    response: ComputeDesign.Response) -> ComputeDesign.Response:
+        try:
+            constants = convert.constants_from_msg(request.constants, self.constants())
+            design, objective = model.solve_design(
+                leg_length=request.leg_length, jump_rate=request.jump_rate,
+                mass_rate=request.mass_rate, force_mass_rate=request.force_mass_rate,
+                c=constants)
+        except model.DesignError as error:
+            response.success = False
+            response.message = str(error)
+            self.get_logger().warning(f"refused: {error}", throttle_duration_sec=1.0)
+            return response
+        except Exception as error:  # noqa: BLE001 - the node must keep serving
+            response.success = False
+            response.message = f"internal error: {type(error).__name__}: {error}"
+            self.get_logger().error(response.message)
+            return response
+        msg = convert.design_to_msg(design, objective, new_design_id())
+        msg.stamp = self.get_clock().now().to_msg()
+        response.design = msg
+        response.success = True
+        response.message = (f"designed: l = {msg.leg_length:g} m, J = {msg.jump_rate:.6g}, "
+                            f"m_hat = {msg.mass_rate:.6g}, M = {msg.total_mass:.6g} kg, "
+                            f"F = {msg.force:.6g} N, F_hat = {msg.force_mass_rate:.6g}")
+        self._publisher.publish(msg)
+        return response
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    node = DesignNode()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

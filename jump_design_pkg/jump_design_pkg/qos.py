@@ -1,0 +1,17 @@
+"""Named QoS profiles of the jump stack, shared by every node and client."""
+
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy,
+                       qos_profile_sensor_data)
+
+# The last design: a monitor or sim that starts late still receives it.
+LATCHED_DESIGN = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                            reliability=ReliabilityPolicy.RELIABLE,
+                            durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# Results, verdicts and phase events: every one matters, none may be dropped.
+RELIABLE_EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=50,
+                             reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.VOLATILE)
+
+# High-rate state streams (JumpState, JointState): the newest sample is what counts.
+SENSOR_STATE = qos_profile_sensor_data

@@ -1,0 +1,9 @@
+# The design constants of the two-mass model (paper Table II). In a request, 0 means
+# "use the design node's parameter of the same name"; in a response, the values actually used.
+float64 k_loa        # load factor: design load P = k_loa * m_b * g [-]
+float64 k_act        # designer's actuator constant of eq. (16)/(17) [-]
+float64 n            # end-fixity coefficient of Euler buckling [-]
+float64 rho_fra      # frame density [kg/m^3]
+float64 e            # Young's modulus of the frame E [N/m^2]
+float64 lacc_ratio   # acceleration distance over leg length l_acc / l [-]
+float64 g            # gravitational acceleration [m/s^2]

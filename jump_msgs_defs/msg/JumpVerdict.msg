@@ -1,0 +1,34 @@
+# The monitor's check of one measured jump against its design's prediction.
+# Relative errors are (measured - predicted) / predicted; a check passes when |error| <= tolerance.
+std_msgs/Header header
+string design_id
+bool passed                  # every check passed
+bool missing                 # no result arrived within the monitor's timeout
+string reason                # one line: what passed or failed, with figures
+
+float64 predicted_h_max      # [m]
+float64 measured_h_max       # [m]
+float64 h_max_rel_error      # [-]
+float64 h_max_tolerance      # [-]
+
+float64 predicted_jump_rate  # [-]
+float64 measured_jump_rate   # [-]
+float64 jump_rate_rel_error  # [-]
+float64 jump_rate_tolerance  # [-]
+
+float64 predicted_v_liftoff  # [m/s]
+float64 measured_v_liftoff   # [m/s]
+float64 v_liftoff_rel_error  # [-]
+float64 v_liftoff_tolerance  # [-]
+
+float64 predicted_e_los      # [-]
+float64 measured_e_los       # [-]
+float64 e_los_rel_error      # [-]
+float64 e_los_tolerance      # [-]
+
+float64 buckling_load            # P_buc [N]
+float64 peak_leg_load_stroke     # [N]
+float64 peak_leg_load_landing    # [N]; 0 without landing
+float64 leg_load_margin_stroke   # P_buc / peak load [-]
+float64 leg_load_margin_landing  # [-]; 0 without landing
+bool leg_load_ok                 # every measured leg load below P_buc (a separate finding from passed)
