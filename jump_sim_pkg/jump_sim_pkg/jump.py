@@ -1,0 +1,525 @@
+"""One simulated jump of a two-mass robot in MuJoCo: run, observe, measure. No ROS.
+
+Every figure in a `JumpOutcome` is measured from MuJoCo's state (qpos, qvel, constraint and
+actuator forces, the model's masses), never taken from the design equations. The design's
+figures enter only the timestep policy and the time limits.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+import time
+from typing import Callable, Optional
+
+import mujoco
+import numpy as np
+
+from jump_sim_pkg.robot import RobotSpec, Scale, TimeScales, build_model, solref_for
+
+
+class Phase(enum.IntEnum):
+    """Phases of a jump; values are JumpState.PHASE_*."""
+
+    CROUCHED = 0
+    STROKE = 1
+    FLIGHT = 2
+    LANDING = 3
+    SETTLED = 4
+
+
+class Status(enum.IntEnum):
+    """Outcome of a run; values are JumpResult.STATUS_*."""
+
+    OK = 0
+    REJECTED = 1
+    NO_JUMP = 2
+    DIVERGED = 3
+    CANCELLED = 4
+    TIMEOUT = 5
+
+
+class Landing(enum.IntEnum):
+    """Landing models; values are SimSettings.LANDING_*."""
+
+    NONE = 1  # stop at the apex
+    BRAKE = 2  # the stroke is the shock absorber: body braked by the actuator at up to F
+    LOCKED = 3  # the stroke is locked at touchdown: the whole robot strikes through the leg
+
+
+# Timestep policy: steps per end-stop time constant (MuJoCo needs >= 2), per stroke, per
+# sqrt(l/g). The stop is the fastest thing in the robot; the stroke sets the accuracy of v_acc.
+STEPS_PER_STOP_TIME = 4.0  # [-]
+STEPS_PER_STROKE = 4000.0  # [-]
+STEPS_PER_FALL_TIME = 2000.0  # [-]
+# Crouched settling before the actuator starts, in ground-contact time constants.
+SETTLE_CONTACT_TIMES = 60.0  # [-]
+# At rest after landing: every speed below this fraction of the lift-off speed ...
+SETTLED_SPEED_FRACTION = 1e-4  # [-]
+# ... for this long, in ground-contact time constants.
+SETTLED_CONTACT_TIMES = 50.0  # [-]
+# Braking gain after touchdown, in units of (force / lift-off speed): saturates at F nearly
+# all the way down, then damps the last of the relative motion.
+BRAKE_GAIN = 50.0  # [-]
+# Flight is stepped in chunks of this many steps, replayed one by one around the apex.
+FLIGHT_CHUNK = 16  # [steps]
+
+
+@dataclasses.dataclass(frozen=True)
+class SimConfig:
+    """How to simulate; SI units."""
+
+    force_scale: float = 1.0  # actuator delivers force_scale * F [-]
+    timestep: float = 0.0  # [s]; 0 = the policy above
+    landing: Landing = Landing.BRAKE
+    max_sim_time: float = 0.0  # [s]; 0 = policy (generous multiple of the robot's time scales)
+    sample_period: float = 1e-3  # sim time between state samples [s]; 0 = phase changes only
+    real_time_factor: float = 0.0  # 0 = as fast as possible, 1 = wall-clock real time
+    damping_ratio: float = 1.0  # of ground contact and end stops [-]; 1 = critical
+
+    def check(self) -> None:
+        """Raise ValueError naming the first field out of range."""
+        checks = {
+            "force_scale": (self.force_scale, 0.0, 1e3, True),
+            "timestep": (self.timestep, 0.0, 1.0, False),
+            "max_sim_time": (self.max_sim_time, 0.0, 1e5, False),
+            "sample_period": (self.sample_period, 0.0, 1e3, False),
+            "real_time_factor": (self.real_time_factor, 0.0, 1e3, False),
+            "damping_ratio": (self.damping_ratio, 0.0, 100.0, True),
+        }
+        for name, (value, low, high, strictly_positive) in checks.items():
+            if not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f"{name}: must be a finite number, got {value!r}")
+            if value < low or value > high or (strictly_positive and value <= 0.0):
+                bound = "> 0" if strictly_positive else f">= {low:g}"
+                raise ValueError(f"{name}: must be {bound} and <= {high:g}, got {value!r}")
+        if not isinstance(self.landing, Landing):
+            raise ValueError(f"landing: must be one of {[m.name for m in Landing]}")
+
+
+@dataclasses.dataclass
+class Sample:
+    """The robot's state at one instant, SI units; heights above the ground."""
+
+    time: float  # sim time since the run started [s]
+    phase: Phase
+    body_height: float  # [m]
+    body_velocity: float  # [m/s]
+    leg_height: float  # foot (bottom of the column) [m]
+    leg_velocity: float  # [m/s]
+    stroke: float  # [m]
+    stroke_velocity: float  # [m/s]
+    com_height: float  # [m]
+    com_velocity: float  # [m/s]
+    ground_force: float  # [N]
+    leg_force: float  # compressive axial force in the column [N]
+    actuator_force: float  # [N]
+
+
+@dataclasses.dataclass
+class JumpOutcome:
+    """What one run measured; SI units, times are sim time since the start [s]."""
+
+    status: Status
+    message: str
+    h_max: float = 0.0  # apex of the CoM above its lift-off height [m]
+    v_liftoff: float = 0.0  # CoM velocity at lift-off [m/s]
+    v_stroke_end: float = 0.0  # body velocity when the end stop is reached [m/s]
+    e_los: float = 0.0  # v_liftoff / v_stroke_end [-]
+    peak_leg_load_stroke: float = 0.0  # [N]
+    peak_leg_load_landing: float = 0.0  # [N]
+    t_stroke_start: float = 0.0
+    t_catch: float = 0.0
+    t_liftoff: float = 0.0
+    t_apex: float = 0.0
+    t_touchdown: float = 0.0
+    t_settled: float = 0.0
+    steps: int = 0
+    wall_time: float = 0.0  # [s]
+    timestep: float = 0.0  # [s]
+    contact_stiffness: float = 0.0  # [N/m]
+    stop_stiffness: float = 0.0  # [N/m]
+    damping_ratio: float = 0.0  # [-]
+    force_scale: float = 0.0  # [-]
+    landing: Landing = Landing.BRAKE
+    max_sim_time: float = 0.0  # [s]
+    mujoco_version: str = mujoco.__version__
+
+
+_WARNINGS = [(name, int(kind)) for name, kind in mujoco.mjtWarning.__members__.items()
+             if name != "mjNWARNING"]
+
+
+class Cancelled(Exception):
+    """Raised inside a run when its should_stop callback answers True."""
+
+
+class _Diverged(Exception):
+    pass
+
+
+class JumpSimulation:
+    """A robot's MuJoCo model and data with named readouts, in SI units.
+
+    Named access is resolved once here (joint and actuator addresses); the step loop then reads
+    plain array slots, since a named lookup per step would cost more than the step itself.
+    """
+
+    def __init__(self, robot: RobotSpec, config: SimConfig = SimConfig()) -> None:
+        robot.check()
+        config.check()
+        self.robot = robot
+        self.config = config
+        self.scale = Scale.of(robot)
+        self.time_scales = TimeScales.of(robot, config.force_scale)
+        if config.timestep > 0.0:
+            self.dt = config.timestep / self.scale.time
+        else:
+            ts = self.time_scales
+            self.dt = min(ts.stop / STEPS_PER_STOP_TIME, ts.stroke / STEPS_PER_STROKE,
+                          ts.fall / STEPS_PER_FALL_TIME)
+        self.model = build_model(robot, config.force_scale, self.dt, config.damping_ratio)
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        self._leg_q = m.joint("leg_z").qposadr[0]
+        self._leg_v = m.joint("leg_z").dofadr[0]
+        self._stroke_q = m.joint("stroke").qposadr[0]
+        self._stroke_v = m.joint("stroke").dofadr[0]
+        self._push = m.actuator("push").id
+        self._lock = m.equality("lock").id
+        self._foot = m.geom("foot").id
+        self._ground = m.geom("ground").id
+        self.m_body = float(m.body("body").mass[0])  # [scaled]
+        self.m_leg = float(m.body("leg").mass[0])  # [scaled]
+        self.l_acc = float(m.jnt_range[m.joint("stroke").id][1])  # [scaled]
+        self.body_offset = float(m.body("body").pos[2])  # body CoM above the foot at stroke 0
+        self.force = config.force_scale * robot.force / self.scale.force  # [scaled]
+        self.contact_stiffness = robot.axial_stiffness  # [N/m], see robot.solref_for
+        self.stop_stiffness = robot.axial_stiffness  # [N/m]
+
+    # --- named readouts, scaled units -----------------------------------------------------
+
+    def leg_height(self) -> float:
+        return float(self.data.qpos[self._leg_q])
+
+    def stroke(self) -> float:
+        return float(self.data.qpos[self._stroke_q])
+
+    def com(self) -> tuple[float, float]:
+        """Centre-of-mass height and velocity [scaled], from the joint state and body masses."""
+        qpos, qvel = self.data.qpos, self.data.qvel
+        z_leg = qpos[self._leg_q] + 0.5  # leg CoM at mid-column
+        z_body = qpos[self._leg_q] + self.body_offset + qpos[self._stroke_q]
+        v_leg, v_body = qvel[self._leg_v], qvel[self._leg_v] + qvel[self._stroke_v]
+        total = self.m_leg + self.m_body
+        return (float((self.m_leg * z_leg + self.m_body * z_body) / total),
+                float((self.m_leg * v_leg + self.m_body * v_body) / total))
+
+    def ground_force(self) -> float:
+        """Normal force of the ground on the foot [scaled]: the constraint force on leg_z."""
+        return float(self.data.qfrc_constraint[self._leg_v])
+
+    def leg_force(self) -> float:
+        """Compressive force in the leg column [scaled], the larger of its two ends.
+
+        Foot end: the ground's normal force. Top end: what the body presses on it along the
+        stroke, actuator force plus end-stop and lock forces (negative = tension).
+        """
+        top = self.data.actuator_force[self._push] + self.data.qfrc_constraint[self._stroke_v]
+        return max(float(self.data.qfrc_constraint[self._leg_v]), float(top), 0.0)
+
+    def sample(self, phase: Phase) -> Sample:
+        """The current state in SI units."""
+        s, d = self.scale, self.data
+        z_com, v_com = self.com()
+        z_leg, v_leg = float(d.qpos[self._leg_q]), float(d.qvel[self._leg_v])
+        q, v_q = float(d.qpos[self._stroke_q]), float(d.qvel[self._stroke_v])
+        return Sample(
+            time=d.time * s.time, phase=phase,
+            body_height=(z_leg + self.body_offset + q) * s.length,
+            body_velocity=(v_leg + v_q) * s.velocity, leg_height=z_leg * s.length,
+            leg_velocity=v_leg * s.velocity, stroke=q * s.length, stroke_velocity=v_q * s.velocity,
+            com_height=z_com * s.length, com_velocity=v_com * s.velocity,
+            ground_force=self.ground_force() * s.force, leg_force=self.leg_force() * s.force,
+            actuator_force=float(d.actuator_force[self._push]) * s.force)
+
+    def set_contact_mass(self, effective_mass: float) -> None:
+        """Re-tune the ground contact so it has stiffness K on the mass that strikes it."""
+        solref = solref_for(effective_mass, self.contact_stiffness / self.scale.stiffness,
+                            self.config.damping_ratio)
+        self.model.geom_solref[self._foot] = solref
+        self.model.geom_solref[self._ground] = solref
+
+    def lock_stroke(self) -> None:
+        """Switch on the equality that holds the stroke where it is now."""
+        self.model.eq_data[self._lock][0] = self.stroke()
+        self.data.eq_active[self._lock] = 1
+
+    def check_finite(self) -> None:
+        """Raise _Diverged on a MuJoCo warning or a non-finite state."""
+        warnings = self.data.warning
+        for name, kind in _WARNINGS:
+            if warnings[kind].number > 0:
+                raise _Diverged(f"MuJoCo warning {name} at t = "
+                                f"{self.data.time * self.scale.time:.6g} s")
+        if not (np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))):
+            raise _Diverged("non-finite state")
+
+
+class _Pacer:
+    """Holds a run to real_time_factor x wall-clock time (0 = free running)."""
+
+    def __init__(self, factor: float, time_unit: float) -> None:
+        self.factor = factor
+        self.time_unit = time_unit
+        self.start = time.perf_counter()
+
+    def wait(self, sim_time: float) -> None:
+        if self.factor > 0.0:
+            ahead = sim_time * self.time_unit / self.factor - (time.perf_counter() - self.start)
+            if ahead > 0.0:
+                time.sleep(ahead)
+
+
+def run_jump(robot: RobotSpec, config: SimConfig = SimConfig(),
+             on_sample: Optional[Callable[[Sample], None]] = None,
+             on_phase: Optional[Callable[[Sample], None]] = None,
+             should_stop: Optional[Callable[[], bool]] = None) -> JumpOutcome:
+    """Simulate one whole jump and measure it.
+
+    on_sample gets the state every config.sample_period of sim time, on_phase at every phase
+    change; should_stop is polled about every millisecond of wall time and cancels the run.
+    Faults come back as an outcome with a status, never as an exception.
+    """
+    wall_start = time.perf_counter()
+    try:
+        sim = JumpSimulation(robot, config)
+    except ValueError as error:
+        return JumpOutcome(status=Status.REJECTED, message=str(error))
+    outcome = JumpOutcome(status=Status.OK, message="", timestep=sim.dt * sim.scale.time,
+                          contact_stiffness=sim.contact_stiffness,
+                          stop_stiffness=sim.stop_stiffness, damping_ratio=config.damping_ratio,
+                          force_scale=config.force_scale, landing=config.landing)
+    runner = _Runner(sim, outcome, on_sample, on_phase, should_stop)
+    try:
+        runner.run()
+    except Cancelled:
+        outcome.status, outcome.message = Status.CANCELLED, "cancelled during " + runner.phase.name.lower()
+    except _Diverged as error:
+        outcome.status = Status.DIVERGED
+        outcome.message = f"simulation diverged during {runner.phase.name.lower()}: {error}"
+    outcome.steps = runner.steps
+    outcome.wall_time = time.perf_counter() - wall_start
+    return outcome
+
+
+class _Runner:
+    """The phase machine of one run (scaled units inside, SI in the outcome)."""
+
+    def __init__(self, sim: JumpSimulation, outcome: JumpOutcome, on_sample, on_phase,
+                 should_stop) -> None:
+        self.sim = sim
+        self.out = outcome
+        self.on_sample = on_sample
+        self.on_phase = on_phase
+        self.should_stop = should_stop
+        self.phase = Phase.CROUCHED
+        self.steps = 0
+        s = sim.scale
+        self.sample_dt = sim.config.sample_period / s.time if sim.config.sample_period > 0 else math.inf
+        self.next_sample = 0.0
+        self.pacer = _Pacer(sim.config.real_time_factor, s.time)
+        self.next_poll = time.perf_counter()
+        ts = sim.time_scales
+        self.settle_time = SETTLE_CONTACT_TIMES * ts.contact
+        if sim.config.max_sim_time > 0.0:
+            self.t_end = sim.config.max_sim_time / s.time
+        else:  # generous: stroke, a flight of several times the stroke's height, settling
+            self.t_end = self.settle_time + 20.0 * ts.stroke + 20.0 * math.sqrt(
+                max(1.0, 2.0 * sim.force * sim.l_acc / max(sim.m_body, 1e-12))) + 10.0
+        outcome.max_sim_time = self.t_end * s.time
+
+    # --- stepping ---------------------------------------------------------------------------
+
+    def step(self) -> None:
+        mujoco.mj_step(self.sim.model, self.sim.data)
+        self.steps += 1
+        data = self.sim.data
+        if data.time >= self.next_sample:
+            self.next_sample += self.sample_dt
+            self.emit(self.on_sample)
+        if self.steps % 256 == 0:
+            self.housekeeping()
+
+    def housekeeping(self) -> None:
+        self.sim.check_finite()
+        self.pacer.wait(self.sim.data.time)
+        if self.should_stop is not None and time.perf_counter() >= self.next_poll:
+            self.next_poll = time.perf_counter() + 1e-3
+            if self.should_stop():
+                raise Cancelled()
+        if self.sim.data.time > self.t_end:
+            raise _Timeout()
+
+    def emit(self, callback) -> None:
+        if callback is not None:
+            callback(self.sim.sample(self.phase))
+
+    def enter(self, phase: Phase) -> None:
+        self.phase = phase
+        self.emit(self.on_phase)
+
+    def seconds(self) -> float:
+        return self.sim.data.time * self.sim.scale.time
+
+    # --- the phases -------------------------------------------------------------------------
+
+    def run(self) -> None:
+        try:
+            self.crouch()
+            if not self.stroke():
+                return
+            self.flight()
+            if self.sim.config.landing == Landing.NONE:
+                self.enter(Phase.SETTLED)
+                self.out.message = "jumped; landing not simulated"
+                return
+            self.land()
+        except _Timeout:
+            self.out.status = Status.TIMEOUT if self.out.status == Status.OK else self.out.status
+            if self.phase in (Phase.CROUCHED, Phase.STROKE):
+                self.out.status = Status.NO_JUMP
+                self.out.message = (f"the robot never left the ground within "
+                                    f"{self.out.max_sim_time:.4g} s of sim time")
+            else:
+                self.out.message = (f"sim time limit {self.out.max_sim_time:.4g} s reached "
+                                    f"during {self.phase.name.lower()}")
+
+    def crouch(self) -> None:
+        sim = self.sim
+        self.enter(Phase.CROUCHED)
+        sim.data.ctrl[sim._push] = 0.0
+        while sim.data.time < self.settle_time:
+            self.step()
+        sim.check_finite()
+
+    def stroke(self) -> bool:
+        """Actuator on until the body reaches the end stop; False if it never does."""
+        sim, out = self.sim, self.out
+        scale = sim.scale
+        if sim.force <= sim.m_body:  # cannot even lift its own body: nothing will move
+            out.status = Status.NO_JUMP
+            out.message = (f"actuator force {sim.force * scale.force:.4g} N does not exceed the "
+                           f"body's weight {sim.m_body * scale.force:.4g} N: no stroke, no jump")
+            self.enter(Phase.SETTLED)
+            return False
+        sim.data.ctrl[sim._push] = sim.force
+        out.t_stroke_start = self.seconds()
+        self.enter(Phase.STROKE)
+        qpos, qvel = sim.data.qpos, sim.data.qvel
+        peak = 0.0
+        q_prev, v_prev, t_prev = sim.stroke(), 0.0, sim.data.time
+        while True:
+            self.step()
+            peak = max(peak, sim.leg_force())
+            q = qpos[sim._stroke_q]
+            v_body = qvel[sim._leg_v] + qvel[sim._stroke_v]
+            if q >= sim.l_acc:
+                frac = (sim.l_acc - q_prev) / (q - q_prev) if q > q_prev else 1.0
+                out.v_stroke_end = (v_prev + frac * (v_body - v_prev)) * scale.velocity
+                out.t_catch = (t_prev + frac * (sim.data.time - t_prev)) * scale.time
+                break
+            q_prev, v_prev, t_prev = q, v_body, sim.data.time
+        # The stroke is over: the actuator stops pushing; the end stop pulls the leg up.
+        sim.data.ctrl[sim._push] = 0.0
+        while self.sim.ground_force() > 0.0 or qvel[sim._leg_v] <= 0.0:
+            self.step()
+            peak = max(peak, sim.leg_force())
+        z_com, v_com = sim.com()
+        out.t_liftoff = self.seconds()
+        out.v_liftoff = v_com * scale.velocity
+        out.e_los = out.v_liftoff / out.v_stroke_end
+        out.peak_leg_load_stroke = peak * scale.force
+        self.z_liftoff = z_com
+        self.v_liftoff = v_com
+        # In flight the actuator holds the stroke extended against the end stop (internal force).
+        sim.data.ctrl[sim._push] = sim.force
+        self.enter(Phase.FLIGHT)
+        return True
+
+    def flight(self) -> None:
+        """Until the apex of the CoM, interpolated between the two steps that bracket it."""
+        sim, out = self.sim, self.out
+        if sim.config.landing == Landing.LOCKED:
+            sim.set_contact_mass(sim.m_leg + sim.m_body)
+        elif sim.config.landing == Landing.BRAKE:
+            sim.set_contact_mass(sim.m_leg)
+        state_size = mujoco.mj_stateSize(sim.model, mujoco.mjtState.mjSTATE_INTEGRATION)
+        saved = np.empty(state_size)
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        z_prev, v_prev = sim.com()
+        while True:
+            # Chunks of steps while the CoM still rises clearly; the apex chunk is replayed.
+            if self.sample_dt == math.inf or self.sample_dt > FLIGHT_CHUNK * sim.dt:
+                mujoco.mj_getState(sim.model, sim.data, saved, spec)
+                steps_before = self.steps
+                mujoco.mj_step(sim.model, sim.data, nstep=FLIGHT_CHUNK)
+                self.steps += FLIGHT_CHUNK
+                _, v = sim.com()
+                if v > 0.0 and sim.ground_force() <= 0.0 and sim.data.time < self.next_sample:
+                    self.housekeeping()
+                    continue
+                mujoco.mj_setState(sim.model, sim.data, saved, spec)
+                self.steps = steps_before
+            self.step()
+            z, v = sim.com()
+            if v <= 0.0:
+                frac = v_prev / (v_prev - v)  # velocity is linear in time in free flight
+                t_apex = sim.data.time - sim.dt + frac * sim.dt
+                z_apex = z_prev + 0.5 * v_prev * frac * sim.dt  # area under the velocity line
+                out.t_apex = t_apex * sim.scale.time
+                out.h_max = (z_apex - self.z_liftoff) * sim.scale.length
+                return
+            if sim.ground_force() > 0.0:
+                raise _Diverged("the foot touched the ground again before the apex")
+            z_prev, v_prev = z, v
+
+    def land(self) -> None:
+        """From the apex down to touchdown, then braking (or locked) until at rest."""
+        sim, out = self.sim, self.out
+        scale = sim.scale
+        qvel = sim.data.qvel
+        while sim.ground_force() <= 0.0:
+            self.step()
+        out.t_touchdown = self.seconds()
+        v_land = max(abs(qvel[sim._leg_v]), 1e-12)
+        self.enter(Phase.LANDING)
+        if sim.config.landing == Landing.LOCKED:
+            sim.lock_stroke()
+            sim.data.ctrl[sim._push] = 0.0
+        gain = BRAKE_GAIN * sim.force / v_land
+        limit = SETTLED_SPEED_FRACTION * self.v_liftoff
+        quiet_needed = SETTLED_CONTACT_TIMES * sim.time_scales.contact
+        quiet_since = None
+        peak = 0.0
+        while True:
+            if sim.config.landing == Landing.BRAKE:
+                brake = sim.m_body - gain * qvel[sim._stroke_v]  # hold the weight, damp the stroke
+                sim.data.ctrl[sim._push] = min(sim.force, max(-sim.force, brake))
+            self.step()
+            peak = max(peak, sim.leg_force())
+            if abs(qvel[sim._leg_v]) < limit and abs(qvel[sim._stroke_v]) < limit:
+                quiet_since = sim.data.time if quiet_since is None else quiet_since
+                if sim.data.time - quiet_since >= quiet_needed:
+                    break
+            else:
+                quiet_since = None
+        out.peak_leg_load_landing = peak * scale.force
+        out.t_settled = self.seconds()
+        self.enter(Phase.SETTLED)
+        out.message = "jumped, landed and settled"
+
+
+class _Timeout(Exception):
+    pass

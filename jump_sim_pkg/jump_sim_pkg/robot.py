@@ -1,0 +1,174 @@
+"""The MuJoCo model of a designed two-mass jumping robot, pure MuJoCo, no ROS.
+
+The model is built in scaled units so that robots from 1 cm (masses ~1e-6 kg) to metres are
+all O(1) numbers for the solver, far above mjMINVAL: length unit = leg length l [m], mass unit =
+total mass M [kg], time unit = sqrt(l / g) [s]; hence gravity = 1 and force unit = M g [N].
+`Scale` converts between these units and SI; nothing else of the design enters the physics.
+
+The robot: a ground plane; the leg, a column of length l and diameter d carrying m_l on a
+vertical slide joint `leg_z`, touching the ground with its foot; the body m_b on the prismatic
+joint `stroke` (travel l_acc) on top of it, driven by the motor `push` along the stroke. The
+joint limits of `stroke` are the end stops: the upper one catches the leg at full stroke, the
+lower one holds the crouched body. Ground contact and end stops are stiff, critically damped
+springs whose stiffness is the leg's axial stiffness E A / l (A = pi d^2 / 4): the leg column is
+what deflects when the foot strikes the ground or the body hits a stop.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import mujoco
+
+# Impedance of every soft constraint (solimp d0 = dwidth): MuJoCo's force-to-stiffness factor.
+CONSTRAINT_IMPEDANCE = 0.99  # [-]
+# Radius of the foot sphere and size of the drawn body, in leg lengths (geometry only).
+FOOT_RADIUS = 0.02  # [l]
+BODY_HALF_SIZE = 0.08  # [l]
+
+
+@dataclasses.dataclass(frozen=True)
+class RobotSpec:
+    """The physical robot to simulate, SI units (from a design)."""
+
+    leg_length: float  # l [m]
+    stroke: float  # l_acc [m]
+    leg_diameter: float  # d [m]
+    body_mass: float  # m_b [kg]
+    leg_mass: float  # m_l [kg]
+    force: float  # actuator force F [N] (before force_scale)
+    axial_stiffness: float  # leg axial stiffness E A / l [N/m]
+    gravity: float  # g [m/s^2]
+
+    def check(self) -> None:
+        """Raise ValueError naming the first field that is not finite and positive."""
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if not (isinstance(value, float) and math.isfinite(value) and value > 0.0):
+                raise ValueError(f"{field.name}: must be a finite number > 0, got {value!r}")
+
+
+@dataclasses.dataclass(frozen=True)
+class Scale:
+    """Scaled units of one robot: length l, mass M, time sqrt(l/g)."""
+
+    length: float  # [m]
+    mass: float  # [kg]
+    time: float  # [s]
+
+    @classmethod
+    def of(cls, robot: RobotSpec) -> "Scale":
+        return cls(length=robot.leg_length, mass=robot.body_mass + robot.leg_mass,
+                   time=math.sqrt(robot.leg_length / robot.gravity))
+
+    @property
+    def velocity(self) -> float:  # [m/s]
+        return self.length / self.time
+
+    @property
+    def force(self) -> float:  # [N]
+        return self.mass * self.length / self.time ** 2
+
+    @property
+    def stiffness(self) -> float:  # [N/m]
+        return self.force / self.length
+
+
+@dataclasses.dataclass(frozen=True)
+class TimeScales:
+    """Time constants of one robot in scaled time units, from which the timestep is chosen."""
+
+    stop: float  # end stop: sqrt(reduced mass / K)
+    contact: float  # ground contact of the whole robot: sqrt(M / K)
+    stroke: float  # stroke time of the body under the net actuator force
+    fall: float  # 1 = sqrt(l / g)
+
+    @classmethod
+    def of(cls, robot: RobotSpec, force_scale: float) -> "TimeScales":
+        scale = Scale.of(robot)
+        m_b = robot.body_mass / scale.mass
+        m_l = robot.leg_mass / scale.mass
+        k = robot.axial_stiffness / scale.stiffness
+        net = force_scale * robot.force / scale.force - m_b  # net force on the body, weight = m_b
+        stroke = math.sqrt(2.0 * (robot.stroke / scale.length) * m_b / net) if net > 0 else 1.0
+        return cls(stop=math.sqrt(m_b * m_l / (m_b + m_l) / k), contact=math.sqrt(1.0 / k),
+                   stroke=stroke, fall=1.0)
+
+
+def solref_for(effective_mass: float, stiffness: float, damping_ratio: float) -> list[float]:
+    """MuJoCo solref (time constant, damping ratio) giving the force stiffness K on a mass.
+
+    MuJoCo's soft constraints are mass-normalised: a time constant tau gives an acceleration
+    stiffness 1/(dwidth tau)^2, i.e. a force stiffness m_eff/(dwidth tau)^2 on the effective
+    mass m_eff behind the constraint, and b = 2/(dwidth tau) is critical damping at ratio 1.
+    The impedance d scales the stiffness once more; tau absorbs it too.
+    """
+    tau = math.sqrt(CONSTRAINT_IMPEDANCE * effective_mass / stiffness) / CONSTRAINT_IMPEDANCE
+    return [tau, damping_ratio]
+
+
+def build_model(robot: RobotSpec, force_scale: float, timestep: float,
+                damping_ratio: float = 1.0) -> mujoco.MjModel:
+    """Compile the robot's MuJoCo model in scaled units with the given timestep [scaled]."""
+    robot.check()
+    scale = Scale.of(robot)
+    m_b = robot.body_mass / scale.mass
+    m_l = robot.leg_mass / scale.mass
+    l_acc = robot.stroke / scale.length
+    radius = 0.5 * robot.leg_diameter / scale.length
+    k = robot.axial_stiffness / scale.stiffness
+    force = force_scale * robot.force / scale.force
+    impedance = [CONSTRAINT_IMPEDANCE, CONSTRAINT_IMPEDANCE, 0.001, 0.5, 2.0]
+    contact_solref = solref_for(1.0, k, damping_ratio)  # the crouched robot rests on it
+    stop_solref = solref_for(m_b * m_l / (m_b + m_l), k, damping_ratio)
+
+    spec = mujoco.MjSpec()
+    spec.modelname = "two_mass_jumper"
+    spec.option.timestep = timestep
+    spec.option.gravity = [0.0, 0.0, -1.0]
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
+    spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    spec.option.iterations = 100
+    spec.option.tolerance = 1e-12
+    spec.visual.global_.offwidth = 1280
+    spec.visual.global_.offheight = 720
+
+    world = spec.worldbody
+    world.add_geom(name="ground", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[2.0, 2.0, 0.1],
+                   condim=1, solref=contact_solref, solimp=impedance, rgba=[0.75, 0.8, 0.85, 1])
+    world.add_light(name="sun", pos=[0.0, -2.0, 4.0], dir=[0.0, 0.5, -1.0])
+    world.add_camera(name="side", pos=[0.0, -4.5, 1.6], xyaxes=[1, 0, 0, 0, 0.2, 1])
+
+    leg = world.add_body(name="leg", pos=[0.0, 0.0, 0.0])
+    leg.explicitinertial = True
+    leg.mass = m_l
+    leg.ipos = [0.0, 0.0, 0.5]
+    leg.inertia = [m_l / 12.0, m_l / 12.0, m_l / 12.0]  # never used: slide joints only
+    leg.add_joint(name="leg_z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0])
+    leg.add_geom(name="foot", type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                 size=[FOOT_RADIUS, 0.0, 0.0], pos=[0.0, 0.0, FOOT_RADIUS], condim=1,
+                 solref=contact_solref, solimp=impedance, rgba=[0.2, 0.2, 0.2, 1])
+    leg.add_geom(name="column", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                 fromto=[0.0, 0.0, FOOT_RADIUS, 0.0, 0.0, 1.0],
+                 size=[max(radius, 0.01), 0.0, 0.0], contype=0, conaffinity=0,
+                 rgba=[0.7, 0.7, 0.75, 1])
+
+    body = leg.add_body(name="body", pos=[0.0, 0.0, 1.0 + BODY_HALF_SIZE])
+    body.explicitinertial = True
+    body.mass = m_b
+    body.inertia = [m_b / 12.0, m_b / 12.0, m_b / 12.0]  # never used: slide joints only
+    body.add_joint(name="stroke", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0],
+                   range=[0.0, l_acc], limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                   solref_limit=stop_solref, solimp_limit=impedance)
+    body.add_geom(name="body_box", type=mujoco.mjtGeom.mjGEOM_BOX,
+                  size=[1.5 * BODY_HALF_SIZE, 1.5 * BODY_HALF_SIZE, BODY_HALF_SIZE],
+                  contype=0, conaffinity=0, rgba=[0.85, 0.35, 0.2, 1])
+
+    spec.add_actuator(name="push", target="stroke", trntype=mujoco.mjtTrn.mjTRN_JOINT,
+                      gear=[1.0, 0, 0, 0, 0, 0], ctrllimited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                      ctrlrange=[-1.0001 * force, 1.0001 * force])
+    # Locks the stroke where it is for a rigid landing; its data[0] is set when switched on.
+    spec.add_equality(name="lock", type=mujoco.mjtEq.mjEQ_JOINT, name1="stroke", active=False,
+                      solref=stop_solref, solimp=impedance)
+    return spec.compile()
