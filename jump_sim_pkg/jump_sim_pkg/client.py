@@ -1,0 +1,75 @@
+"""Client of the whole stack for scripts: design -> simulate -> verdict, from any process."""
+
+from __future__ import annotations
+
+import threading
+from typing import Optional
+
+from rclpy.action import ActionClient
+
+from jump_design_pkg.client import DesignClient, wait_for
+from jump_design_pkg.qos import RELIABLE_EVENTS
+from jump_msgs_defs.action import SimulateJump
+from jump_msgs_defs.msg import Design as DesignMsg
+from jump_msgs_defs.msg import JumpVerdict, SimSettings
+
+from jump_sim_pkg.monitor_node import VERDICT_TOPIC
+from jump_sim_pkg.sim_node import ACTION_NAME, RESULT_TOPIC
+
+
+class StackClient(DesignClient):
+    """Design service, SimulateJump action and the verdict topic, in one client node."""
+
+    def __init__(self, name: str = "jump_client") -> None:
+        super().__init__(name)
+        self._action = ActionClient(self.node, SimulateJump, ACTION_NAME)
+        self._verdicts: dict[str, JumpVerdict] = {}
+        self._verdict_arrived = threading.Condition()
+        self.node.create_subscription(JumpVerdict, VERDICT_TOPIC, self._on_verdict,
+                                      RELIABLE_EVENTS)
+
+    def _on_verdict(self, verdict: JumpVerdict) -> None:
+        with self._verdict_arrived:
+            self._verdicts[verdict.design_id] = verdict
+            self._verdict_arrived.notify_all()
+
+    def stack_ready(self, timeout_sec: float) -> bool:
+        """True once design service, sim action and a monitor are all there."""
+        if not self.wait_for_service(timeout_sec) or not self._action.wait_for_server(
+                timeout_sec=timeout_sec):
+            return False
+        return self.wait_for_monitor(timeout_sec)
+
+    def wait_for_monitor(self, timeout_sec: float) -> bool:
+        """True once a monitor listens to results and our verdict subscription is matched."""
+        done = threading.Event()
+        end = timeout_sec
+        while end > 0.0:
+            if (self.node.count_subscribers(RESULT_TOPIC) > 0
+                    and self.node.count_publishers(VERDICT_TOPIC) > 0):
+                return True
+            done.wait(0.02)
+            end -= 0.02
+        return False
+
+    def simulate(self, design: DesignMsg, settings: SimSettings,
+                 timeout_sec: float = 600.0) -> Optional[SimulateJump.Result]:
+        """Send a SimulateJump goal and wait for its result; None on timeout or refusal."""
+        goal_future = self._action.send_goal_async(SimulateJump.Goal(design=design,
+                                                                     settings=settings))
+        if not wait_for(goal_future, 10.0):
+            return None
+        handle = goal_future.result()
+        if not handle.accepted:
+            return None
+        result_future = handle.get_result_async()
+        if not wait_for(result_future, timeout_sec):
+            handle.cancel_goal_async()
+            return None
+        return result_future.result().result
+
+    def verdict(self, design_id: str, timeout_sec: float = 10.0) -> Optional[JumpVerdict]:
+        """The monitor's verdict on a design id, waiting up to timeout_sec for it."""
+        with self._verdict_arrived:
+            self._verdict_arrived.wait_for(lambda: design_id in self._verdicts, timeout_sec)
+            return self._verdicts.get(design_id)

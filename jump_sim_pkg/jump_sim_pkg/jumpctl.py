@@ -1,0 +1,269 @@
+"""jumpctl: the robot designer's command line into the jump stack.
+
+  jumpctl design --jump-rate J --leg-length L [--mass-rate M] [--set NAME=VALUE ...] [--json]
+  jumpctl jump   --jump-rate J --leg-length L [--mass-rate M] [--force-scale S] [--json]
+  jumpctl up     [--auto]
+  jumpctl plot   [--out DIR]
+
+Every command talks to the running stack over ROS 2; where none answers within a second it
+starts the nodes it needs for the one call. Exit status: 0 success (jump: the verdict passed),
+1 the verdict failed, 2 the input was refused.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import math
+import sys
+from typing import Optional
+
+from jump_design_pkg import convert as design_convert
+from jump_msgs_defs.msg import JumpResult, SimSettings
+from jump_msgs_defs.srv import ComputeDesign
+
+EXIT_OK, EXIT_FAILED, EXIT_REFUSED = 0, 1, 2
+DISCOVERY_WAIT = 1.0  # how long a running stack has to answer before one is started [s]
+START_WAIT = 20.0  # how long a started node may take to come up [s]
+
+_CONSTANT_FIELDS = {key: field for field, key in design_convert.CONSTANT_KEYS.items()}
+
+# Rows of the design table: (key, label)
+DESIGN_ROWS = [
+    ("J_hat", "jump rate J^"), ("m_hat", "mass rate m^"), ("F_hat", "force mass rate F^"),
+    ("l", "leg length l"), ("l_acc", "stroke l_acc"), ("d", "leg diameter d"),
+    ("M", "total mass M"), ("m_b", "body mass m_b"), ("m_l", "leg mass m_l"),
+    ("m_fra", "frame mass m_fra"), ("m_act", "actuator mass m_act"),
+    ("rho_act", "actuator mass ratio rho_act"), ("e_los", "loss coefficient e_los"),
+    ("F", "actuator force F"), ("P", "design load P"), ("P_buc", "buckling load P_buc"),
+    ("k_leg", "leg axial stiffness EA/l"), ("v_acc", "stroke-end speed v_acc"),
+    ("v_jum", "lift-off speed v_jum"), ("h_max", "predicted h_max"),
+    ("t_acc", "stroke time t_acc"), ("power_peak", "peak power F v_acc"),
+    ("energy", "energy per jump F l_acc"), ("specific_power", "power per actuator mass"),
+]
+
+
+class Refused(Exception):
+    """The input was refused; the message says which field and why (exit status 2)."""
+
+
+def _number(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+
+
+def design_request(args) -> ComputeDesign.Request:
+    """A ComputeDesign request from the command line; Refused names a bad --set."""
+    request = ComputeDesign.Request(jump_rate=args.jump_rate or 0.0, leg_length=args.leg_length,
+                                    mass_rate=args.mass_rate or 0.0,
+                                    force_mass_rate=getattr(args, "force_mass_rate", 0.0) or 0.0)
+    for item in getattr(args, "set", None) or []:
+        name, eq, text = item.partition("=")
+        if not eq or name not in _CONSTANT_FIELDS:
+            raise Refused(f"--set {item!r}: expected NAME=VALUE with NAME one of "
+                          f"{' '.join(_CONSTANT_FIELDS)}")
+        try:
+            value = float(text)
+        except ValueError:
+            raise Refused(f"--set {name}: not a number: {text!r}") from None
+        if value == 0.0 or not math.isfinite(value):
+            raise Refused(f"--set {name}: must be a finite non-zero number, got {text!r}")
+        setattr(request.constants, _CONSTANT_FIELDS[name], value)
+    return request
+
+
+def _format_table(rows: list[tuple[str, str, str]]) -> str:
+    width = [max(len(row[i]) for row in rows) for i in range(3)]
+    return "\n".join(f"{a:<{width[0]}}  {b:>{width[1]}}  {c}" for a, b, c in rows)
+
+
+def design_table(design: dict) -> str:
+    """A readable table of a design dict (the JSON keys) with units."""
+    rows = [(label, f"{design[key]:.6g}", design_convert.UNITS[key]) for key, label in DESIGN_ROWS]
+    rows.append(("m^ chosen by the service", str(design["mass_rate_optimal"]).lower(), ""))
+    rows += [(f"constant {key}", f"{design[key]:.6g}", design_convert.UNITS[key])
+             for key in design_convert.CONSTANT_KEYS.values()]
+    return _format_table(rows)
+
+
+@contextlib.contextmanager
+def stack_for_call(client, nodes: tuple[str, ...], ready, params: Optional[dict] = None):
+    """Yield; first start `nodes` for this call unless ready(DISCOVERY_WAIT) says they are up."""
+    if ready(DISCOVERY_WAIT):
+        yield
+        return
+    from jump_sim_pkg.stack import Stack
+    import subprocess
+    with Stack(nodes=nodes, params=params, log_file=subprocess.DEVNULL):
+        if not ready(START_WAIT):
+            raise RuntimeError(f"started {', '.join(nodes)} but they did not come up within "
+                               f"{START_WAIT:g} s")
+        yield
+
+
+def call_design(client, request: ComputeDesign.Request) -> dict:
+    """The design as a dict; Refused with the service's message when it says no."""
+    response = client.design(request, timeout_sec=10.0)
+    if response is None:
+        raise RuntimeError("the design service did not answer within 10 s")
+    if not response.success:
+        raise Refused(response.message)
+    return response
+
+
+def cmd_design(args) -> int:
+    from jump_design_pkg.client import DesignClient
+    request = design_request(args)
+    with DesignClient("jumpctl_design") as client:
+        with stack_for_call(client, ("design_node",), client.wait_for_service):
+            response = call_design(client, request)
+    design = design_convert.design_msg_to_dict(response.design)
+    print(json.dumps(design, indent=2) if args.json else design_table(design))
+    return EXIT_OK
+
+
+def jump_report(design: dict, result: JumpResult, verdict) -> dict:
+    """The JSON object of `jumpctl jump`: design, sim and verdict."""
+    from jump_sim_pkg.convert import result_to_dict
+    verdict_dict = {"passed": False, "missing": True, "reason": "no verdict from the monitor"}
+    if verdict is not None:
+        verdict_dict = {field: getattr(verdict, field) for field in verdict.get_fields_and_field_types()
+                        if field not in ("header", "design_id")}
+    return {"design": design, "sim": result_to_dict(result), "verdict": verdict_dict}
+
+
+def jump_table(report: dict) -> str:
+    d, s, v = report["design"], report["sim"], report["verdict"]
+    rows = [("", "predicted", "measured")]
+
+    def row(label, predicted, measured, unit):
+        rows.append((f"{label} [{unit}]", f"{predicted:.6g}" if predicted is not None else "",
+                     f"{measured:.6g}" if measured is not None else ""))
+
+    row("h_max", d["h_max"], s["h_max"], "m")
+    row("jump rate J", d["J_hat"], s["jump_rate"], "-")
+    row("lift-off speed", d["v_jum"], s["v_liftoff"], "m/s")
+    row("stroke-end speed", d["v_acc"], s["v_stroke_end"], "m/s")
+    row("e_los", d["e_los"], s["e_los"], "-")
+    row("leg load, stroke", d["P_buc"], s["peak_leg_load_stroke"], "N")
+    row("leg load, landing", d["P_buc"], s["peak_leg_load_landing"], "N")
+    row("lift-off time", None, s["t_liftoff"], "s")
+    row("apex time", None, s["t_apex"], "s")
+    text = (f"l = {d['l']:g} m, M = {d['M']:.6g} kg, d = {d['d']:.6g} m, F = {d['F']:.6g} N, "
+            f"F^ = {d['F_hat']:.6g}, m^ = {d['m_hat']:.6g}; design {d['design_id']}\n")
+    text += _format_table(rows)
+    text += (f"\n(leg-load rows: predicted column is the buckling load P_buc)\n"
+             f"sim: {s['message']}; {s['steps']} steps of {s['settings']['timestep']:.3g} s, "
+             f"landing {s['settings']['landing_mode']}, force_scale {s['settings']['force_scale']:g}, "
+             f"contact/stop stiffness {s['settings']['contact_stiffness']:.4g} N/m, "
+             f"MuJoCo {s['mujoco_version']}\n")
+    text += f"verdict: {v['reason']}"
+    return text
+
+
+def run_jump_call(client, args) -> tuple[int, dict]:
+    """Design, simulate and judge one jump through a ready stack; (exit status, report)."""
+    response = call_design(client, design_request(args))
+    landing = {"brake": SimSettings.LANDING_BRAKE, "locked": SimSettings.LANDING_LOCKED,
+               "none": SimSettings.LANDING_NONE, None: SimSettings.LANDING_DEFAULT}[args.landing]
+    settings = SimSettings(force_scale=args.force_scale or 0.0, landing_mode=landing)
+    action_result = client.simulate(response.design, settings)
+    if action_result is None:
+        raise RuntimeError("the sim node did not answer the SimulateJump goal")
+    result = action_result.result
+    if result.status == JumpResult.STATUS_REJECTED:
+        raise Refused(result.message)
+    verdict = client.verdict(response.design.design_id, timeout_sec=10.0)
+    report = jump_report(design_convert.design_msg_to_dict(response.design), result, verdict)
+    return (EXIT_OK if verdict is not None and verdict.passed else EXIT_FAILED), report
+
+
+def cmd_jump(args) -> int:
+    from jump_sim_pkg.client import StackClient
+    if args.force_scale is not None and not (math.isfinite(args.force_scale)
+                                             and args.force_scale > 0.0):
+        raise Refused(f"--force-scale: must be a finite number > 0, got {args.force_scale!r}")
+    with StackClient("jumpctl_jump") as client:
+        with stack_for_call(client, ("design_node", "sim_node", "monitor_node"),
+                            client.stack_ready):
+            status, report = run_jump_call(client, args)
+    print(json.dumps(report, indent=2) if args.json else jump_table(report))
+    if args.render:
+        from jump_sim_pkg.render import render_jump
+        render_jump(report, args.render)
+        print(f"rendered {args.render}", file=sys.stderr)
+    return status
+
+
+def cmd_up(args) -> int:
+    from jump_sim_pkg.stack import parse_params, run_foreground
+    return run_foreground(args.auto, parse_params(args.param))
+
+
+def cmd_plot(args) -> int:
+    from jump_design_pkg.plots import write_all
+    for path in write_all(args.out):
+        print(path)
+    return EXIT_OK
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="jumpctl", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    def design_args(p):
+        p.add_argument("--jump-rate", type=_number, help="J^ = h_max / l_acc to reach [-]")
+        p.add_argument("--leg-length", type=_number, required=True, help="leg length l [m]")
+        p.add_argument("--mass-rate", type=_number, default=0.0,
+                       help="m^ = m_b / m_l [-]; omitted or 0: the optimum")
+        p.add_argument("--force-mass-rate", type=_number, default=0.0,
+                       help="instead of --jump-rate: the F^ the actuator has [-]")
+        p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                       help="a design constant for this request: "
+                            + " ".join(_CONSTANT_FIELDS))
+        p.add_argument("--json", action="store_true", help="one JSON object, SI units")
+
+    p = sub.add_parser("design", help="design a robot through the design service")
+    design_args(p)
+    p.set_defaults(func=cmd_design)
+
+    p = sub.add_parser("jump", help="design, simulate and judge one jump")
+    design_args(p)
+    p.add_argument("--force-scale", type=_number, default=None,
+                   help="the actuator delivers force_scale * F [-] (default: the node's, 1)")
+    p.add_argument("--landing", choices=["brake", "locked", "none"], default=None,
+                   help="landing model (default: the sim node's parameter, brake)")
+    p.add_argument("--render", metavar="FILE.png", help="also write a filmstrip and a plot")
+    p.set_defaults(func=cmd_jump)
+
+    p = sub.add_parser("up", help="run the whole stack in the foreground until Ctrl-C")
+    p.add_argument("--auto", action="store_true", help="simulate every design answered")
+    p.add_argument("--param", action="append", default=[], metavar="NODE:NAME=VALUE")
+    p.set_defaults(func=cmd_up)
+
+    p = sub.add_parser("plot", help="PNGs of the paper's figures 4, 6, 7 and 8")
+    p.add_argument("--out", default="out/plots", help="output folder")
+    p.set_defaults(func=cmd_plot)
+    return parser
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except Refused as error:
+        print(f"jumpctl: refused: {error}", file=sys.stderr)
+        return EXIT_REFUSED
+    except RuntimeError as error:
+        print(f"jumpctl: {error}", file=sys.stderr)
+        return EXIT_FAILED
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,128 @@
+"""The monitor node: checks every measured jump against its design's prediction."""
+
+from __future__ import annotations
+
+import collections
+import time
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from jump_design_pkg.convert import design_msg_to_dict
+from jump_design_pkg.design_node import DESIGN_TOPIC
+from jump_design_pkg.qos import LATCHED_DESIGN, RELIABLE_EVENTS
+from jump_msgs_defs.msg import Design as DesignMsg
+from jump_msgs_defs.msg import JumpResult, JumpState, JumpVerdict
+
+from jump_sim_pkg.convert import result_to_dict
+from jump_sim_pkg.sim_node import PHASE_TOPIC, RESULT_TOPIC
+from jump_sim_pkg.verdict import Tolerances, judge
+
+VERDICT_TOPIC = "/jump/verdict"
+KEPT_DESIGNS = 10000  # designs remembered for pairing, oldest forgotten first [-]
+
+
+class MonitorNode(Node):
+    """Pairs designs and results by design id and publishes a verdict for each jump."""
+
+    def __init__(self) -> None:
+        super().__init__("monitor_node")
+        for name in ("h_max", "jump_rate", "v_liftoff", "e_los"):
+            self.declare_parameter(f"{name}_tolerance", 0.005, ParameterDescriptor(
+                description=f"largest |relative error| of {name} that passes [-]",
+                floating_point_range=[FloatingPointRange(from_value=0.0, to_value=10.0)]))
+        self.declare_parameter("result_timeout", 10.0, ParameterDescriptor(
+            description="wall time without news of a started run before its result is "
+                        "reported missing [s]",
+            floating_point_range=[FloatingPointRange(from_value=0.1, to_value=3600.0)]))
+        self.declare_parameter("expect_every_design", False, ParameterDescriptor(
+            description="expect a result for every design heard (sim node in auto mode)"))
+        self._designs: "collections.OrderedDict[str, DesignMsg]" = collections.OrderedDict()
+        self._deadlines: dict[str, float] = {}  # design id -> monotonic time it is missing
+        self._verdict_pub = self.create_publisher(JumpVerdict, VERDICT_TOPIC, RELIABLE_EVENTS)
+        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", RELIABLE_EVENTS)
+        self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, LATCHED_DESIGN)
+        self.create_subscription(JumpState, PHASE_TOPIC, self._on_phase, RELIABLE_EVENTS)
+        self.create_subscription(JumpResult, RESULT_TOPIC, self._on_result, RELIABLE_EVENTS)
+        self.create_timer(0.1, self._check_missing)
+        self.get_logger().info(f"checking {RESULT_TOPIC} against {DESIGN_TOPIC}; "
+                               f"verdicts on {VERDICT_TOPIC} and /diagnostics")
+
+    def tolerances(self) -> Tolerances:
+        return Tolerances(**{name: self.get_parameter(f"{name}_tolerance").value
+                             for name in ("h_max", "jump_rate", "v_liftoff", "e_los")})
+
+    def _arm(self, design_id: str) -> None:
+        self._deadlines[design_id] = time.monotonic() + self.get_parameter("result_timeout").value
+
+    def _on_design(self, design: DesignMsg) -> None:
+        self._designs[design.design_id] = design
+        while len(self._designs) > KEPT_DESIGNS:
+            self._designs.popitem(last=False)
+        if self.get_parameter("expect_every_design").value:
+            self._arm(design.design_id)
+
+    def _on_phase(self, state: JumpState) -> None:
+        self._arm(state.design_id)  # a run is under way: news re-arms its deadline
+
+    def _on_result(self, result: JumpResult) -> None:
+        self._deadlines.pop(result.design_id, None)
+        design = self._designs.get(result.design_id)
+        note = ""
+        if design is None:
+            design = result.design
+            note = " (design not heard on the design topic; judged against the echoed design)"
+        values = judge(design_msg_to_dict(design), result_to_dict(result), self.tolerances())
+        values["reason"] += note
+        self._publish(result.design_id, values)
+
+    def _check_missing(self) -> None:
+        now = time.monotonic()
+        for design_id, deadline in list(self._deadlines.items()):
+            if now >= deadline:
+                del self._deadlines[design_id]
+                timeout = self.get_parameter("result_timeout").value
+                self._publish(design_id, {
+                    "passed": False, "missing": True,
+                    "reason": f"MISSING: no result for design {design_id} within {timeout:g} s "
+                              "(sim node gone or stuck?)"})
+
+    def _publish(self, design_id: str, values: dict) -> None:
+        verdict = JumpVerdict(design_id=design_id)
+        for key, value in values.items():
+            setattr(verdict, key, value)
+        verdict.header.stamp = self.get_clock().now().to_msg()
+        self._verdict_pub.publish(verdict)
+        if not verdict.passed:
+            level = DiagnosticStatus.ERROR
+        elif not verdict.leg_load_ok:
+            level = DiagnosticStatus.WARN
+        else:
+            level = DiagnosticStatus.OK
+        figures = [KeyValue(key=key, value=f"{value:.9g}" if isinstance(value, float) else str(value))
+                   for key, value in values.items() if key != "reason"]
+        status = DiagnosticStatus(level=level, name="jump_monitor: jump vs prediction",
+                                  message=verdict.reason[:200], hardware_id=design_id,
+                                  values=figures)
+        self._diag_pub.publish(DiagnosticArray(header=verdict.header, status=[status]))
+        log = self.get_logger().info if verdict.passed else self.get_logger().warning
+        log(f"design {design_id}: {verdict.reason}")
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    node = MonitorNode()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

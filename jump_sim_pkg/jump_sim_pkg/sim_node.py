@@ -1,0 +1,225 @@
+"""The sim node: builds the MuJoCo robot of a design, makes it jump, publishes what it measured."""
+
+from __future__ import annotations
+
+import queue
+import threading
+from typing import Callable, Optional
+
+import rclpy
+from builtin_interfaces.msg import Time
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+
+from jump_design_pkg.design_node import DESIGN_TOPIC
+from jump_design_pkg.qos import LATCHED_DESIGN, RELIABLE_EVENTS, SENSOR_STATE
+from jump_msgs_defs.action import SimulateJump
+from jump_msgs_defs.msg import Design as DesignMsg
+from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
+
+from jump_sim_pkg import convert
+from jump_sim_pkg.jump import Landing, Sample, SimConfig, Status, run_jump
+
+ACTION_NAME = "/jump/simulate"
+STATE_TOPIC = "/jump/state"
+PHASE_TOPIC = "/jump/phase"
+RESULT_TOPIC = "/jump/result"
+
+
+def _stamp(seconds: float) -> Time:
+    whole = int(seconds)
+    return Time(sec=whole, nanosec=int(round((seconds - whole) * 1e9)) % 1_000_000_000)
+
+
+def _float_param(description: str, low: float, high: float) -> ParameterDescriptor:
+    return ParameterDescriptor(description=description, floating_point_range=[
+        FloatingPointRange(from_value=low, to_value=high)])
+
+
+class SimNode(Node):
+    """Serves the SimulateJump action; optionally simulates every design it hears (auto mode)."""
+
+    def __init__(self) -> None:
+        super().__init__("sim_node")
+        self.declare_parameter("force_scale", 1.0, _float_param(
+            "the actuator delivers force_scale * F [-]", 1e-6, 1e3))
+        self.declare_parameter("timestep", 0.0, _float_param(
+            "MuJoCo timestep [s]; 0 = chosen from the robot's time scales", 0.0, 1.0))
+        self.declare_parameter("landing_mode", "brake", ParameterDescriptor(
+            description="landing model: brake (stroke as shock absorber, braked at up to F), "
+                        "locked (stroke locked, the whole robot strikes), none (stop at the apex)"))
+        self.declare_parameter("publish_rate", 1000.0, _float_param(
+            "JumpState and JointState rate in sim time [Hz]; 0 = phase changes only", 0.0, 1e6))
+        self.declare_parameter("real_time_factor", 0.0, _float_param(
+            "0 = as fast as possible, 1 = wall-clock real time [-]", 0.0, 1e3))
+        self.declare_parameter("damping_ratio", 1.0, _float_param(
+            "damping ratio of ground contact and end stops [-]; 1 = critical", 1e-3, 100.0))
+        self.declare_parameter("max_sim_time", 0.0, _float_param(
+            "sim time limit of one run [s]; 0 = from the robot's time scales", 0.0, 1e5))
+        self.declare_parameter("auto_simulate", False, ParameterDescriptor(
+            description=f"simulate every design published on {DESIGN_TOPIC}"))
+        self.add_on_set_parameters_callback(self._check_parameters)
+
+        self._joint_pub = self.create_publisher(JointState, "/joint_states", SENSOR_STATE)
+        self._state_pub = self.create_publisher(JumpState, STATE_TOPIC, SENSOR_STATE)
+        self._phase_pub = self.create_publisher(JumpState, PHASE_TOPIC, RELIABLE_EVENTS)
+        self._clock_pub = self.create_publisher(Clock, "/clock", SENSOR_STATE)
+        self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RELIABLE_EVENTS)
+        self._run_lock = threading.Lock()  # one MuJoCo run at a time; later goals wait
+        self._sim_clock = 0.0  # [s] sim time of all finished runs, so /clock never goes back
+        self._joint_msg = JointState(name=["leg_z", "stroke"], position=[0.0, 0.0],
+                                     velocity=[0.0, 0.0], effort=[0.0, 0.0])
+        self._state_msg = JumpState()
+        self._clock_msg = Clock()
+
+        group = ReentrantCallbackGroup()
+        self._action = ActionServer(self, SimulateJump, ACTION_NAME, self._execute,
+                                    goal_callback=lambda _: GoalResponse.ACCEPT,
+                                    cancel_callback=lambda _: CancelResponse.ACCEPT,
+                                    callback_group=group)
+        self._auto_queue: "queue.Queue[Optional[DesignMsg]]" = queue.Queue()
+        self._auto_thread = threading.Thread(target=self._auto_worker, daemon=True)
+        self._auto_thread.start()
+        self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, LATCHED_DESIGN,
+                                 callback_group=group)
+        self.get_logger().info(f"serving {ACTION_NAME}; publishing {STATE_TOPIC}, {PHASE_TOPIC}, "
+                               f"{RESULT_TOPIC}, /joint_states, /clock")
+
+    def _check_parameters(self, params) -> SetParametersResult:
+        for param in params:
+            if param.name == "landing_mode" and param.value not in convert.LANDING_NAMES:
+                return SetParametersResult(successful=False, reason=(
+                    f"landing_mode: must be one of {sorted(convert.LANDING_NAMES)}, "
+                    f"got {param.value!r}"))
+        return SetParametersResult(successful=True)
+
+    def shutdown(self) -> None:
+        """Stop the auto-mode worker."""
+        self._auto_queue.put(None)
+        self._auto_thread.join(timeout=5.0)
+
+    # --- configuration ------------------------------------------------------------------------
+
+    def config_for(self, settings: SimSettings) -> SimConfig:
+        """The run's configuration: goal settings where given (non-zero), else parameters."""
+        def pick(goal_value: float, name: str) -> float:
+            return float(goal_value) if goal_value != 0.0 else self.get_parameter(name).value
+
+        landing = (Landing(settings.landing_mode) if settings.landing_mode in
+                   {int(m) for m in Landing} else None)
+        if settings.landing_mode == SimSettings.LANDING_DEFAULT:
+            landing = convert.LANDING_NAMES[self.get_parameter("landing_mode").value]
+        if landing is None:
+            raise ValueError(f"settings.landing_mode: unknown value {settings.landing_mode}")
+        rate = self.get_parameter("publish_rate").value
+        return SimConfig(force_scale=pick(settings.force_scale, "force_scale"),
+                         timestep=pick(settings.timestep, "timestep"), landing=landing,
+                         max_sim_time=pick(settings.max_sim_time, "max_sim_time"),
+                         sample_period=1.0 / rate if rate > 0.0 else 0.0,
+                         real_time_factor=self.get_parameter("real_time_factor").value,
+                         damping_ratio=self.get_parameter("damping_ratio").value)
+
+    # --- running ----------------------------------------------------------------------------
+
+    def simulate(self, design: DesignMsg, settings: SimSettings,
+                 feedback: Optional[Callable[[JumpState], None]] = None,
+                 should_stop: Optional[Callable[[], bool]] = None) -> JumpResult:
+        """Run one jump and publish its result; every fault becomes a result with a status."""
+        with self._run_lock:
+            try:
+                robot = convert.robot_from_design(design)
+                config = self.config_for(settings)
+                config.check()
+            except ValueError as error:
+                result = JumpResult(design_id=design.design_id, status=Status.REJECTED,
+                                    message=str(error), design=design)
+                result.header.stamp = self.get_clock().now().to_msg()
+                self._result_pub.publish(result)
+                self.get_logger().warning(f"design {design.design_id}: refused: {error}")
+                return result
+            offset = self._sim_clock
+            design_id = design.design_id
+
+            def on_sample(sample: Sample) -> None:
+                stamp = _stamp(offset + sample.time)
+                self._clock_msg.clock = stamp
+                self._clock_pub.publish(self._clock_msg)
+                joints = self._joint_msg
+                joints.header.stamp = stamp
+                joints.position[0], joints.position[1] = sample.leg_height, sample.stroke
+                joints.velocity[0], joints.velocity[1] = sample.leg_velocity, sample.stroke_velocity
+                joints.effort[0], joints.effort[1] = sample.ground_force, sample.actuator_force
+                self._joint_pub.publish(joints)
+                self._state_pub.publish(convert.state_msg(sample, design_id, stamp, self._state_msg))
+
+            def on_phase(sample: Sample) -> None:
+                state = convert.state_msg(sample, design_id, _stamp(offset + sample.time))
+                self._phase_pub.publish(state)
+                if feedback is not None:
+                    feedback(state)
+
+            def stop() -> bool:
+                return (should_stop is not None and should_stop()) or not rclpy.ok(
+                    context=self.context)
+
+            outcome = run_jump(robot, config, on_sample, on_phase, stop)
+            self._sim_clock = offset + outcome.steps * outcome.timestep
+            result = convert.result_msg(outcome, design)
+            result.header.stamp = self.get_clock().now().to_msg()
+            self._result_pub.publish(result)
+            self.get_logger().info(
+                f"design {design_id}: {outcome.status.name} h_max = {outcome.h_max:.6g} m "
+                f"(predicted {design.predicted_h_max:.6g} m), {outcome.steps} steps of "
+                f"{outcome.timestep:.3g} s in {outcome.wall_time:.3f} s wall; {outcome.message}")
+            return result
+
+    def _execute(self, goal_handle) -> SimulateJump.Result:
+        def feedback(state: JumpState) -> None:
+            goal_handle.publish_feedback(SimulateJump.Feedback(state=state))
+
+        result = self.simulate(goal_handle.request.design, goal_handle.request.settings,
+                               feedback, lambda: goal_handle.is_cancel_requested)
+        if result.status == Status.CANCELLED and goal_handle.is_cancel_requested:
+            goal_handle.canceled()
+        elif result.status == Status.OK:
+            goal_handle.succeed()
+        else:
+            goal_handle.abort()
+        return SimulateJump.Result(success=result.status == Status.OK, message=result.message,
+                                   result=result)
+
+    def _on_design(self, design: DesignMsg) -> None:
+        if self.get_parameter("auto_simulate").value:
+            self._auto_queue.put(design)  # never run a simulation inside a callback
+
+    def _auto_worker(self) -> None:
+        while True:
+            design = self._auto_queue.get()
+            if design is None or not rclpy.ok(context=self.context):
+                return
+            self.simulate(design, SimSettings())
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    node = SimNode()
+    executor = MultiThreadedExecutor(num_threads=4)
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.shutdown()
+        executor.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

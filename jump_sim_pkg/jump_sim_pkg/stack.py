@@ -1,0 +1,126 @@
+"""The whole stack as one command: design, sim and monitor nodes, each in its own process.
+
+`jumpctl up` and `ros2 run jump_sim_pkg jump_stack` run it in the foreground until Ctrl-C; on a
+full ROS 2 install `ros2 launch jump_sim_pkg jump_stack.launch.py` starts the same three nodes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import time
+from typing import Optional
+
+NODES = {
+    "design_node": "jump_design_pkg.design_node",
+    "sim_node": "jump_sim_pkg.sim_node",
+    "monitor_node": "jump_sim_pkg.monitor_node",
+}
+
+
+def _ros_value(value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
+
+
+class Stack:
+    """Starts nodes as child processes and stops every one of them again."""
+
+    def __init__(self, nodes=tuple(NODES), params: Optional[dict[str, dict]] = None,
+                 log_file=None) -> None:
+        self.nodes = list(nodes)
+        self.params = params or {}
+        self.log_file = log_file
+        self.processes: dict[str, subprocess.Popen] = {}
+
+    def start(self) -> "Stack":
+        for name in self.nodes:
+            args = [sys.executable, "-m", NODES[name], "--ros-args"]
+            for key, value in self.params.get(name, {}).items():
+                args += ["-p", f"{key}:={_ros_value(value)}"]
+            self.processes[name] = subprocess.Popen(
+                args, stdin=subprocess.DEVNULL, stdout=self.log_file, stderr=self.log_file,
+                env=dict(os.environ, PYTHONUNBUFFERED="1"))
+        return self
+
+    def dead(self) -> list[str]:
+        """Names of the nodes whose process has ended."""
+        return [name for name, proc in self.processes.items() if proc.poll() is not None]
+
+    def stop(self, timeout: float = 5.0) -> None:
+        """SIGINT every node, wait, then SIGKILL whatever is left; never leaves a process."""
+        for proc in self.processes.values():
+            if proc.poll() is None:
+                proc.send_signal(signal.SIGINT)
+        deadline = time.monotonic() + timeout
+        for proc in self.processes.values():
+            try:
+                proc.wait(timeout=max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+        self.processes.clear()
+
+    def __enter__(self) -> "Stack":
+        return self.start()
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
+
+
+def parse_params(items: list[str]) -> dict[str, dict]:
+    """NODE:NAME=VALUE items (VALUE as YAML would read it) into {node: {name: value}}."""
+    params: dict[str, dict] = {}
+    for item in items:
+        node, sep, rest = item.partition(":")
+        name, eq, value = rest.partition("=")
+        if not sep or not eq or node not in NODES or not name:
+            raise ValueError(f"--param {item!r}: expected NODE:NAME=VALUE with NODE one of "
+                             f"{', '.join(NODES)}")
+        params.setdefault(node, {})[name] = value
+    return params
+
+
+def run_foreground(auto: bool, params: dict[str, dict]) -> int:
+    """Run the stack until Ctrl-C (or SIGTERM) or until a node dies; returns an exit status."""
+    if auto:
+        params.setdefault("sim_node", {})["auto_simulate"] = True
+        params.setdefault("monitor_node", {})["expect_every_design"] = True
+    stack = Stack(params=params).start()
+    print(f"jump stack up: {', '.join(stack.nodes)}"
+          f"{' (auto: every design is simulated)' if auto else ''}; Ctrl-C stops it",
+          flush=True)
+    signal.signal(signal.SIGTERM, lambda *_: (_ for _ in ()).throw(KeyboardInterrupt()))
+    try:
+        while True:
+            dead = stack.dead()
+            if dead:
+                print(f"jump stack: {', '.join(dead)} ended; stopping the rest", file=sys.stderr)
+                return 1
+            time.sleep(0.2)
+    except KeyboardInterrupt:
+        return 0
+    finally:
+        stack.stop()
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="jump_stack", description=__doc__)
+    parser.add_argument("--auto", action="store_true",
+                        help="simulate every design the design node answers")
+    parser.add_argument("--param", action="append", default=[], metavar="NODE:NAME=VALUE",
+                        help="a node parameter, e.g. sim_node:force_scale=0.9")
+    args = parser.parse_args(argv)
+    try:
+        params = parse_params(args.param)
+    except ValueError as error:
+        parser.error(str(error))
+    return run_foreground(args.auto, params)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,72 @@
+"""The monitor's check of a measured jump against its prediction: pure Python, no ROS."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+
+@dataclasses.dataclass(frozen=True)
+class Tolerances:
+    """Largest |relative error| that still passes, per checked figure [-]."""
+
+    h_max: float = 0.005
+    jump_rate: float = 0.005
+    v_liftoff: float = 0.005
+    e_los: float = 0.005
+
+
+# (name, predicted key in the design dict, measured key in the result dict)
+CHECKS = [("h_max", "h_max", "h_max"), ("jump_rate", "J_hat", "jump_rate"),
+          ("v_liftoff", "v_jum", "v_liftoff"), ("e_los", "e_los", "e_los")]
+
+
+def relative_error(measured: float, predicted: float) -> float:
+    """(measured - predicted) / predicted; inf where the prediction is 0 or not finite."""
+    if predicted == 0.0 or not math.isfinite(predicted) or not math.isfinite(measured):
+        return math.inf
+    return (measured - predicted) / predicted
+
+
+def judge(design: dict, result: dict, tolerances: Tolerances) -> dict:
+    """Compare a result (sim status and measured figures) with its design's prediction.
+
+    Returns the verdict as a dict with the JumpVerdict field names. A jump that did not run to
+    the end fails with the sim's reason. The leg load is a separate finding (leg_load_ok).
+    """
+    verdict: dict = {"passed": True, "missing": False}
+    failures, figures = [], []
+    for name, predicted_key, measured_key in CHECKS:
+        predicted, measured = float(design[predicted_key]), float(result[measured_key])
+        error = relative_error(measured, predicted)
+        tolerance = getattr(tolerances, name)
+        verdict.update({f"predicted_{name}": predicted, f"measured_{name}": measured,
+                        f"{name}_rel_error": error, f"{name}_tolerance": tolerance})
+        text = f"{name} {measured:.6g} vs {predicted:.6g} ({100.0 * error:+.3f} %)"
+        figures.append(text)
+        if not abs(error) <= tolerance:
+            failures.append(f"{text} beyond +-{100.0 * tolerance:g} %")
+    p_buc = float(design["P_buc"])
+    loads = {"stroke": float(result["peak_leg_load_stroke"]),
+             "landing": float(result["peak_leg_load_landing"])}
+    verdict["buckling_load"] = p_buc
+    leg_ok = True
+    for phase, load in loads.items():
+        verdict[f"peak_leg_load_{phase}"] = load
+        verdict[f"leg_load_margin_{phase}"] = p_buc / load if load > 0.0 else 0.0
+        if load > p_buc:
+            leg_ok = False
+    verdict["leg_load_ok"] = leg_ok
+    legs = ", ".join(f"{phase} load {load:.4g} N = {load / p_buc:.3g} P_buc"
+                     for phase, load in loads.items() if load > 0.0)
+    if result.get("status", 0) != 0:
+        verdict["passed"] = False
+        verdict["reason"] = f"FAIL: the simulation did not complete: {result.get('message', '')}"
+    elif failures:
+        verdict["passed"] = False
+        verdict["reason"] = "FAIL: " + "; ".join(failures)
+    else:
+        verdict["reason"] = "PASS: " + "; ".join(figures)
+    if legs:
+        verdict["reason"] += f"; leg {'within' if leg_ok else 'EXCEEDS'} P_buc = {p_buc:.4g} N ({legs})"
+    return verdict
