@@ -9,6 +9,7 @@ Units are SI throughout.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from typing import Union
 
@@ -349,13 +350,13 @@ def solve_design(leg_length: float, jump_rate: float = 0.0, mass_rate: float = 0
         _check_positive_finite("jump_rate", jump_rate, JUMP_RATE_RANGE)
         objective = 0 if mass_rate > 0.0 else 1
         if objective == 1:
-            mass_rate = float(optimal_mass_rate_min_force(jump_rate, c.k_act)[0])
+            mass_rate = _cached_optimum(1, jump_rate, c.k_act)
         design = design_for_jump_rate(jump_rate, mass_rate, leg_length, c)
     else:
         _check_positive_finite("force_mass_rate", force_mass_rate, FORCE_MASS_RATE_RANGE)
         objective = 0 if mass_rate > 0.0 else 2
         if objective == 2:
-            mass_rate = float(optimal_mass_rate_max_jump(force_mass_rate, c.k_act)[0])
+            mass_rate = _cached_optimum(2, force_mass_rate, c.k_act)
         design = design_for_force_mass_rate(force_mass_rate, mass_rate, leg_length, c)
         if not float(design.J_hat) > 0.0:
             raise DesignError("force_mass_rate", (
@@ -363,6 +364,13 @@ def solve_design(leg_length: float, jump_rate: float = 0.0, mass_rate: float = 0
                 f"needs F (m_hat+1) > m_hat M g (J would be {float(design.J_hat):.4g})"))
     check_feasible(design)
     return design, objective
+
+
+@functools.lru_cache(maxsize=4096)
+def _cached_optimum(objective: int, value: float, k_act: float) -> float:
+    """The optimal m_hat of one scalar question; it depends on neither l nor M, so cache it."""
+    search = optimal_mass_rate_min_force if objective == 1 else optimal_mass_rate_max_jump
+    return float(search(value, k_act)[0])
 
 
 def check_feasible(design: Design) -> None:

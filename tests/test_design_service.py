@@ -1,0 +1,134 @@
+"""The design service through a real design node in its own process."""
+
+import json
+import math
+import threading
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from jump_design_pkg.client import DesignClient
+from jump_design_pkg.design_node import DESIGN_TOPIC
+from jump_design_pkg.qos import LATCHED_DESIGN
+from jump_msgs_defs.msg import Design, DesignConstants
+from jump_msgs_defs.srv import ComputeDesign
+
+from conftest import run_jumpctl
+
+NAN, INF = float("nan"), float("inf")
+
+
+@pytest.fixture
+def design_client(start_stack):
+    start_stack(nodes=("design_node",))
+    client = DesignClient("test_design_client")
+    assert client.wait_for_service(timeout_sec=20.0), "design node did not come up"
+    yield client
+    client.close()
+
+
+def request(**fields) -> ComputeDesign.Request:
+    constants = fields.pop("constants", {})
+    return ComputeDesign.Request(constants=DesignConstants(**constants), **fields)
+
+
+def test_paper_results_at_every_leg_length(design_client):
+    masses, diameters = [], []
+    lengths = np.logspace(-2, 0, 9)
+    for l in lengths:
+        response = design_client.design(request(jump_rate=0.92, leg_length=float(l),
+                                                mass_rate=1.9))
+        assert response.success, response.message
+        d = response.design
+        assert abs(d.force_mass_rate - 6.45) <= 0.01
+        assert_allclose(d.predicted_h_max, 0.92 * l, rtol=1e-12)
+        assert_allclose(d.constants.e, 6.9e11)
+        masses.append(d.total_mass)
+        diameters.append(d.leg_diameter)
+    assert abs(np.polyfit(np.log(lengths), np.log(masses), 1)[0] - 4.0) < 1e-9
+    assert abs(np.polyfit(np.log(lengths), np.log(diameters), 1)[0] - 1.5) < 1e-9
+
+
+def test_optimal_mass_rates_through_the_service(design_client):
+    response = design_client.design(request(jump_rate=0.92, leg_length=1.0))
+    assert response.success and response.design.mass_rate_optimal
+    assert response.design.mass_rate_objective == ComputeDesign.Request.OBJECTIVE_MIN_FORCE_RATE
+    assert abs(response.design.mass_rate - 0.7) <= 0.1
+    response = design_client.design(request(force_mass_rate=6.44, leg_length=1.0))
+    assert response.success, response.message
+    assert response.design.mass_rate_objective == ComputeDesign.Request.OBJECTIVE_MAX_JUMP_RATE
+    assert abs(response.design.mass_rate - 0.7) <= 0.1
+    assert response.design.jump_rate > 0.92  # the optimum beats the paper's m_hat = 1.9
+
+
+def test_constants_in_the_request_override_parameters(design_client):
+    response = design_client.design(request(jump_rate=0.92, leg_length=1.0, mass_rate=1.9,
+                                            constants={"e": 6.9e10, "k_loa": 10.0}))
+    assert response.success, response.message
+    assert response.design.constants.e == 6.9e10
+    assert response.design.constants.k_loa == 10.0
+    assert response.design.constants.rho_fra == 2700.0  # 0 = the node's parameter
+    assert_allclose(response.design.buckling_load, response.design.design_load, rtol=1e-9)
+
+
+@pytest.mark.parametrize("fields, field", [
+    (dict(jump_rate=NAN, leg_length=1.0), "jump_rate"),
+    (dict(jump_rate=INF, leg_length=1.0), "jump_rate"),
+    (dict(jump_rate=-1.0, leg_length=1.0), "jump_rate"),
+    (dict(jump_rate=0.0, leg_length=1.0), "jump_rate"),
+    (dict(jump_rate=0.92, leg_length=NAN), "leg_length"),
+    (dict(jump_rate=0.92, leg_length=0.0), "leg_length"),
+    (dict(jump_rate=0.92, leg_length=-0.1), "leg_length"),
+    (dict(jump_rate=0.92, leg_length=INF), "leg_length"),
+    (dict(jump_rate=0.92, leg_length=1.0, mass_rate=-2.0), "mass_rate"),
+    (dict(jump_rate=0.92, leg_length=1.0, mass_rate=NAN), "mass_rate"),
+    (dict(jump_rate=0.92, leg_length=1.0, mass_rate=31.5), "mass_rate"),
+    (dict(force_mass_rate=0.3, leg_length=1.0, mass_rate=1.9), "force_mass_rate"),
+    (dict(jump_rate=0.92, leg_length=1.0, constants={"e": -5.0}), "constants.e"),
+    (dict(jump_rate=0.92, leg_length=1.0, constants={"g": NAN}), "constants.g"),
+    (dict(jump_rate=0.92, leg_length=1.0, constants={"n": INF}), "constants.n"),
+])
+def test_bad_input_is_refused_and_the_node_keeps_serving(design_client, fields, field):
+    response = design_client.design(request(**fields))
+    assert response is not None
+    assert not response.success
+    assert response.message.startswith(field + ":"), response.message
+    good = design_client.design(request(jump_rate=0.92, leg_length=0.5, mass_rate=1.9))
+    assert good.success and all(math.isfinite(getattr(good.design, f)) for f in (
+        "total_mass", "force", "leg_diameter", "predicted_h_max"))
+
+
+def test_late_subscriber_gets_the_last_design(design_client):
+    response = design_client.design(request(jump_rate=1.5, leg_length=0.2, mass_rate=1.0))
+    assert response.success
+    got = threading.Event()
+    heard = []
+
+    def on_design(msg):
+        heard.append(msg)
+        got.set()
+
+    design_client.node.create_subscription(Design, DESIGN_TOPIC, on_design, LATCHED_DESIGN)
+    assert got.wait(10.0), "no design arrived on the transient-local topic"
+    assert heard[-1].design_id == response.design.design_id
+
+
+def test_jumpctl_design_json_and_refusal(start_stack):
+    done = run_jumpctl("design", "--jump-rate", "0.92", "--leg-length", "0.1", "--mass-rate",
+                       "1.9", "--json")
+    assert done.returncode == 0, done.stderr
+    design = json.loads(done.stdout)
+    keys = "m_b m_l m_fra m_act M d rho_act e_los F F_hat v_acc v_jum h_max P_buc".split()
+    keys += "k_loa k_act n rho_fra E lacc_ratio g".split()
+    assert set(keys) <= set(design)
+    assert abs(design["F_hat"] - 6.45) < 0.01
+    assert_allclose(design["h_max"], 0.092, rtol=1e-9)
+    refused = run_jumpctl("design", "--jump-rate", "nan", "--leg-length", "0.1")
+    assert refused.returncode == 2
+    assert "jump_rate" in refused.stderr
+    bad_set = run_jumpctl("design", "--jump-rate", "0.9", "--leg-length", "0.1", "--set", "X=1")
+    assert bad_set.returncode == 2 and "--set" in bad_set.stderr
+    table = run_jumpctl("design", "--jump-rate", "0.92", "--leg-length", "1", "--set", "E=6.9e10")
+    assert table.returncode == 0, table.stderr
+    assert "N/m^2" in table.stdout and "6.9e+10" in table.stdout
