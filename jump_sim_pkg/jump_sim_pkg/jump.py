@@ -62,6 +62,10 @@ SETTLED_CONTACT_TIMES = 50.0  # [-]
 # Braking gain after touchdown, in units of (force / lift-off speed): saturates at F nearly
 # all the way down, then damps the last of the relative motion.
 BRAKE_GAIN = 50.0  # [-]
+# Smallest timestep the policy may choose, in sqrt(l/g), and most steps one run may take: a
+# robot whose time scales need more is refused rather than left to run for hours.
+MIN_TIMESTEP = 1e-8  # [sqrt(l/g)]
+MAX_STEPS = 5_000_000  # [-]
 # Flight is stepped in chunks of this many steps, replayed one by one around the apex.
 FLIGHT_CHUNK = 16  # [steps]
 
@@ -179,6 +183,11 @@ class JumpSimulation:
             ts = self.time_scales
             self.dt = min(ts.stop / STEPS_PER_STOP_TIME, ts.stroke / STEPS_PER_STROKE,
                           ts.fall / STEPS_PER_FALL_TIME)
+            if not self.dt >= MIN_TIMESTEP:
+                raise ValueError(
+                    f"timestep: this robot's time scales (stroke {ts.stroke * self.scale.time:.3g}"
+                    f" s, end stop {ts.stop * self.scale.time:.3g} s) need a timestep below "
+                    f"{MIN_TIMESTEP * self.scale.time:.3g} s; check the design's force and masses")
         self.model = build_model(robot, config.force_scale, self.dt, config.damping_ratio)
         self.data = mujoco.MjData(self.model)
         m = self.model
@@ -301,7 +310,11 @@ def run_jump(robot: RobotSpec, config: SimConfig = SimConfig(),
                           contact_stiffness=sim.contact_stiffness,
                           stop_stiffness=sim.stop_stiffness, damping_ratio=config.damping_ratio,
                           force_scale=config.force_scale, landing=config.landing)
-    runner = _Runner(sim, outcome, on_sample, on_phase, should_stop)
+    try:
+        runner = _Runner(sim, outcome, on_sample, on_phase, should_stop)
+    except ValueError as error:
+        outcome.status, outcome.message = Status.REJECTED, str(error)
+        return outcome
     try:
         runner.run()
     except Cancelled:
@@ -333,12 +346,19 @@ class _Runner:
         self.next_poll = time.perf_counter()
         ts = sim.time_scales
         self.settle_time = SETTLE_CONTACT_TIMES * ts.contact
+        # the height all the stroke's work could reach: an upper bound of h_max [l]
+        h_bound = max(1.0, sim.force * sim.l_acc / (sim.m_body + sim.m_leg))
         if sim.config.max_sim_time > 0.0:
             self.t_end = sim.config.max_sim_time / s.time
-        else:  # generous: stroke, a flight of several times the stroke's height, settling
-            self.t_end = self.settle_time + 20.0 * ts.stroke + 20.0 * math.sqrt(
-                max(1.0, 2.0 * sim.force * sim.l_acc / max(sim.m_body, 1e-12))) + 10.0
+        else:  # generous: the stroke, the highest flight, settling
+            self.t_end = self.settle_time + 20.0 * ts.stroke + 4.0 * math.sqrt(2.0 * h_bound) + 10.0
         outcome.max_sim_time = self.t_end * s.time
+        # Refuse up front what could not finish within MAX_STEPS even on its shortest path.
+        shortest = (self.settle_time + ts.stroke + 2.0 * math.sqrt(2.0 * h_bound)
+                    + SETTLED_CONTACT_TIMES * ts.contact) if sim.config.max_sim_time <= 0.0 else 0.0
+        if shortest / sim.dt > MAX_STEPS:
+            raise ValueError(f"timestep: a jump that may rise {h_bound * s.length:.3g} m in steps "
+                             f"of {sim.dt * s.time:.3g} s would take more than {MAX_STEPS} steps")
 
     # --- stepping ---------------------------------------------------------------------------
 
@@ -359,7 +379,7 @@ class _Runner:
             self.next_poll = time.perf_counter() + 1e-3
             if self.should_stop():
                 raise Cancelled()
-        if self.sim.data.time > self.t_end:
+        if self.sim.data.time > self.t_end or self.steps > MAX_STEPS:
             raise _Timeout()
 
     def emit(self, callback) -> None:
@@ -391,10 +411,10 @@ class _Runner:
             if self.phase in (Phase.CROUCHED, Phase.STROKE):
                 self.out.status = Status.NO_JUMP
                 self.out.message = (f"the robot never left the ground within "
-                                    f"{self.out.max_sim_time:.4g} s of sim time")
+                                    f"{self.seconds():.4g} s of sim time ({self.steps} steps)")
             else:
-                self.out.message = (f"sim time limit {self.out.max_sim_time:.4g} s reached "
-                                    f"during {self.phase.name.lower()}")
+                self.out.message = (f"run limit reached during {self.phase.name.lower()} at "
+                                    f"{self.seconds():.4g} s of sim time ({self.steps} steps)")
 
     def crouch(self) -> None:
         sim = self.sim
@@ -458,7 +478,6 @@ class _Runner:
         state_size = mujoco.mj_stateSize(sim.model, mujoco.mjtState.mjSTATE_INTEGRATION)
         saved = np.empty(state_size)
         spec = mujoco.mjtState.mjSTATE_INTEGRATION
-        z_prev, v_prev = sim.com()
         while True:
             # Chunks of steps while the CoM still rises clearly; the apex chunk is replayed.
             if self.sample_dt == math.inf or self.sample_dt > FLIGHT_CHUNK * sim.dt:
@@ -472,6 +491,7 @@ class _Runner:
                     continue
                 mujoco.mj_setState(sim.model, sim.data, saved, spec)
                 self.steps = steps_before
+            z_prev, v_prev = sim.com()
             self.step()
             z, v = sim.com()
             if v <= 0.0:
@@ -483,7 +503,6 @@ class _Runner:
                 return
             if sim.ground_force() > 0.0:
                 raise _Diverged("the foot touched the ground again before the apex")
-            z_prev, v_prev = z, v
 
     def land(self) -> None:
         """From the apex down to touchdown, then braking (or locked) until at rest."""

@@ -1,0 +1,150 @@
+"""The MuJoCo jump against the design's prediction, in plain pytest (no ROS)."""
+
+import dataclasses
+import itertools
+import math
+
+import mujoco
+import pytest
+from numpy.testing import assert_allclose
+
+from jump_design_pkg import model
+from jump_sim_pkg.jump import (JumpSimulation, Landing, Phase, SimConfig, Status, run_jump)
+from jump_sim_pkg.robot import RobotSpec
+
+
+def robot_of(design: model.Design) -> RobotSpec:
+    return RobotSpec(leg_length=float(design.l), stroke=float(design.l_acc),
+                     leg_diameter=float(design.d), body_mass=float(design.m_b),
+                     leg_mass=float(design.m_l), force=float(design.F),
+                     axial_stiffness=float(design.k_leg), gravity=design.constants.g)
+
+
+def designed(l, j_hat=0.92, m_hat=1.9) -> model.Design:
+    return model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat)[0]
+
+
+RANGE = list(itertools.product([0.01, 0.1, 2.0], [0.2, 1.9, 20.0], [0.05, 0.92, 3.0]))
+
+
+@pytest.mark.parametrize("l, m_hat, j_hat", RANGE)
+def test_h_max_within_half_a_percent_over_the_range(l, m_hat, j_hat):
+    design = designed(l, j_hat, m_hat)
+    out = run_jump(robot_of(design), SimConfig(landing=Landing.NONE, sample_period=0.0))
+    assert out.status == Status.OK, out.message
+    assert abs(out.h_max / float(design.h_max) - 1.0) < 0.005
+    assert abs(out.e_los / float(design.e_los) - 1.0) < 0.005
+    assert abs(out.v_liftoff / float(design.v_jum) - 1.0) < 0.005
+    assert out.t_stroke_start < out.t_catch <= out.t_liftoff < out.t_apex
+
+
+def test_h_max_converges_as_the_timestep_shrinks():
+    design = designed(1.0, 3.0, 0.2)  # the hard corner: light body, high jump
+    heights = []
+    for timestep in (1e-3, 2.5e-4, 6.25e-5, 1.5625e-5):
+        out = run_jump(robot_of(design), SimConfig(timestep=timestep, landing=Landing.NONE,
+                                                   sample_period=0.0))
+        assert out.status == Status.OK, out.message
+        heights.append(out.h_max)
+    changes = [abs(b - a) for a, b in zip(heights, heights[1:])]
+    assert all(a > b for a, b in zip(changes, changes[1:])), heights
+    assert abs(heights[-1] / float(design.h_max) - 1.0) < 0.005
+
+
+def test_weaker_actuator_jumps_as_the_equations_say_for_its_force():
+    design = designed(0.1)
+    out = run_jump(robot_of(design), SimConfig(force_scale=0.9, landing=Landing.NONE,
+                                               sample_period=0.0))
+    assert out.status == Status.OK
+    expected = model.jump_rate_for_force(0.9 * design.F, design.m_hat, design.M,
+                                         design.constants.g) * design.l_acc
+    assert abs(out.h_max / float(expected) - 1.0) < 0.005
+    assert out.h_max < 0.95 * float(design.h_max)  # and clearly below the design's
+
+
+def test_leg_load_during_the_stroke_is_force_plus_leg_weight():
+    design = designed(1.0)
+    out = run_jump(robot_of(design), SimConfig(landing=Landing.NONE, sample_period=0.0))
+    expected = float(design.F + design.m_l * design.constants.g)
+    assert_allclose(out.peak_leg_load_stroke, expected, rtol=5e-3)
+
+
+@pytest.mark.parametrize("landing", [Landing.LOCKED, Landing.BRAKE])
+def test_landing_load_follows_the_stated_stiffness(landing):
+    # A critically damped spring-damper of stiffness K struck by mass m at speed v peaks near
+    # 2 v sqrt(K m) (the damper at first contact): the peak scales with sqrt(K).
+    design = designed(1.0)
+    robot = robot_of(design)
+    peaks = []
+    for stiffness in (robot.axial_stiffness, 4.0 * robot.axial_stiffness):
+        out = run_jump(dataclasses.replace(robot, axial_stiffness=stiffness),
+                       SimConfig(landing=landing, sample_period=0.0))
+        assert out.status == Status.OK, out.message
+        assert out.contact_stiffness == stiffness
+        assert out.t_apex < out.t_touchdown < out.t_settled
+        peaks.append(out.peak_leg_load_landing)
+    v_land = math.sqrt(2.0 * design.constants.g * float(design.h_max))
+
+    def peak_of(mass):
+        return 2.0 * v_land * math.sqrt(robot.axial_stiffness * float(mass))
+
+    if landing == Landing.LOCKED:  # the whole robot strikes as one mass
+        assert abs(peaks[1] / peaks[0] - 2.0) < 0.1
+        assert abs(peaks[0] / peak_of(design.M) - 1.0) < 0.3
+    else:  # the leg strikes; the braked body only partly follows it
+        assert peak_of(design.m_l) * 0.7 < peaks[0] < peak_of(design.M)
+        assert 1.5 < peaks[1] / peaks[0] < 2.1
+
+
+def test_phases_come_in_order_and_samples_in_sim_time():
+    phases, samples = [], []
+    out = run_jump(robot_of(designed(0.1)), SimConfig(sample_period=1e-3),
+                   on_sample=samples.append, on_phase=lambda s: phases.append(s.phase))
+    assert out.status == Status.OK
+    assert phases == [Phase.CROUCHED, Phase.STROKE, Phase.FLIGHT, Phase.LANDING, Phase.SETTLED]
+    times = [s.time for s in samples]
+    assert all(b > a for a, b in zip(times, times[1:]))
+    assert abs((times[-1] - times[0]) / (len(times) - 1) - 1e-3) < 1e-4
+    apex = max(s.com_height for s in samples)
+    assert apex > samples[0].com_height
+
+
+def test_too_weak_an_actuator_is_a_no_jump_result():
+    out = run_jump(robot_of(designed(0.1)), SimConfig(force_scale=0.2))
+    assert out.status == Status.NO_JUMP
+    assert "weight" in out.message
+
+
+def test_divergence_is_a_result():
+    # a 50 ms step on a 1 m robot whose stops have time constants of ~0.4 ms, undamped
+    out = run_jump(robot_of(designed(1.0)), SimConfig(timestep=0.05, damping_ratio=0.001))
+    assert out.status == Status.DIVERGED
+    assert "mjWARN" in out.message
+
+
+def test_cancel_midway():
+    calls = []
+
+    def stop():
+        calls.append(1)
+        return len(calls) > 3
+
+    out = run_jump(robot_of(designed(0.01)), SimConfig(real_time_factor=0.0), should_stop=stop)
+    assert out.status == Status.CANCELLED
+    assert out.steps > 0
+
+
+@pytest.mark.parametrize("field, value", [("leg_length", float("nan")), ("force", -1.0),
+                                          ("body_mass", 0.0), ("axial_stiffness", math.inf)])
+def test_bad_robot_is_rejected(field, value):
+    robot = dataclasses.replace(robot_of(designed(0.1)), **{field: value})
+    out = run_jump(robot)
+    assert out.status == Status.REJECTED
+    assert out.message.startswith(field)
+
+
+def test_tiny_robot_masses_are_far_from_mjminval():
+    design = designed(0.01)
+    sim = JumpSimulation(robot_of(design))
+    assert float(design.M) < 1e-5  # the real robot is tiny ...
+    assert min(sim.m_body, sim.m_leg) > 1e3 * mujoco.mjMINVAL  # ... the scaled model is not
