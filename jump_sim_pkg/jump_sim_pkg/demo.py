@@ -1,0 +1,48 @@
+"""`make demo`: the paper's design example (J = 0.92, m^ = 1.9, Table II) at l = 0.01, 0.1, 1 m,
+designed by the design node, jumped by the sim node, judged by the monitor."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from jump_sim_pkg.client import StackClient
+from jump_sim_pkg.jumpctl import run_jump_call, stack_for_call
+
+LEG_LENGTHS = (0.01, 0.1, 1.0)  # [m]
+
+
+def main(argv=None) -> int:
+    args = argparse.Namespace(jump_rate=0.92, mass_rate=1.9, force_mass_rate=0.0, set=None,
+                              force_scale=None, landing=None)
+    rows = []
+    with StackClient("jump_demo") as client:
+        with stack_for_call(client, ("design_node", "sim_node", "monitor_node"),
+                            client.stack_ready):
+            for l in LEG_LENGTHS:
+                args.leg_length = l
+                _, report = run_jump_call(client, args)
+                rows.append(report)
+    header = (f"{'l [m]':>6} {'M [kg]':>11} {'d [m]':>11} {'F [N]':>11} {'F^':>6} "
+              f"{'h_max pred [m]':>14} {'h_max sim [m]':>14} {'error':>8} "
+              f"{'margin stroke':>13} {'margin landing':>14}  verdict")
+    print("Two-mass jumping robot, paper design example: J = 0.92, m^ = 1.9, Table II constants")
+    print(header)
+    print("-" * len(header))
+    all_passed = True
+    for report in rows:
+        d, s, v = report["design"], report["sim"], report["verdict"]
+        all_passed &= bool(v["passed"])
+        print(f"{d['l']:>6g} {d['M']:>11.4g} {d['d']:>11.4g} {d['F']:>11.4g} {d['F_hat']:>6.3f} "
+              f"{d['h_max']:>14.6g} {s['h_max']:>14.6g} {100 * v['h_max_rel_error']:>+7.3f}% "
+              f"{s['leg_load_margin_stroke']:>13.3g} {s['leg_load_margin_landing']:>14.3g}  "
+              f"{'PASS' if v['passed'] else 'FAIL'}")
+    print("margin = P_buc / peak measured leg load (> 1: the leg holds). Landing: stroke used as "
+          "shock absorber (brake), ground contact and end stop at the leg's stiffness E*A/l.")
+    print("The paper's E = 6.9e11 N/m^2 is Table II as printed; the landing loads show a leg "
+          "sized for k_loa*m_b*g alone does not survive a rigid-ground landing.")
+    return 0 if all_passed else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
