@@ -1,0 +1,156 @@
+"""The whole stack end to end: real design, sim and monitor nodes, each in its own process."""
+
+import json
+import threading
+import time
+
+import pytest
+from numpy.testing import assert_allclose
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from jump_design_pkg import model
+from jump_design_pkg.qos import RELIABLE_EVENTS, SENSOR_STATE
+from jump_msgs_defs.action import SimulateJump
+from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
+from jump_msgs_defs.srv import ComputeDesign
+from sensor_msgs.msg import JointState
+
+from conftest import run_jumpctl
+
+READY = 30.0  # [s] for three fresh node processes to be discovered
+
+
+def design(client, l=0.1, j_hat=0.92, m_hat=1.9):
+    response = client.design(ComputeDesign.Request(jump_rate=j_hat, leg_length=l,
+                                                   mass_rate=m_hat))
+    assert response.success, response.message
+    return response.design
+
+
+def test_jump_passes_and_streams_state(start_stack, stack_client):
+    start_stack()
+    assert stack_client.stack_ready(READY)
+    states, joints, diagnostics = [], [], []
+    node = stack_client.node
+    node.create_subscription(JumpState, "/jump/state", states.append, SENSOR_STATE)
+    node.create_subscription(JointState, "/joint_states", joints.append, SENSOR_STATE)
+    node.create_subscription(DiagnosticArray, "/diagnostics", diagnostics.append, RELIABLE_EVENTS)
+    time.sleep(1.0)  # let the new subscriptions match
+    d = design(stack_client)
+    result = stack_client.simulate(d, SimSettings())
+    assert result.success, result.message
+    r = result.result
+    assert r.design_id == d.design_id and r.mujoco_version
+    assert abs(r.h_max / d.predicted_h_max - 1.0) < 0.005
+    verdict = stack_client.verdict(d.design_id)
+    assert verdict is not None and verdict.passed and not verdict.missing, verdict
+    assert abs(verdict.h_max_rel_error) < 0.005
+    assert verdict.predicted_h_max == d.predicted_h_max
+    ours = [s for s in states if s.design_id == d.design_id]
+    assert len(ours) > 10
+    stamps = [s.header.stamp.sec + 1e-9 * s.header.stamp.nanosec for s in ours]
+    assert all(b > a for a, b in zip(stamps, stamps[1:]))
+    assert max(s.com_height for s in ours) > ours[0].com_height + 0.5 * d.predicted_h_max
+    assert joints and list(joints[-1].name) == ["leg_z", "stroke"]
+    deadline = time.monotonic() + 5.0
+    while not diagnostics and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert diagnostics[-1].status[0].hardware_id == d.design_id
+    # the leg passes the jump but not the landing: WARN, with the figures
+    assert diagnostics[-1].status[0].level == DiagnosticStatus.WARN
+    assert any(kv.key == "h_max_rel_error" for kv in diagnostics[-1].status[0].values)
+
+
+def test_weak_actuator_fails_the_verdict_and_matches_its_own_force(start_stack, stack_client):
+    start_stack()
+    assert stack_client.stack_ready(READY)
+    d = design(stack_client)
+    result = stack_client.simulate(d, SimSettings(force_scale=0.9))
+    assert result.success
+    verdict = stack_client.verdict(d.design_id)
+    assert verdict is not None and not verdict.passed
+    assert "h_max" in verdict.reason
+    expected = model.jump_rate_for_force(0.9 * d.force, d.mass_rate, d.total_mass,
+                                         d.constants.g) * d.stroke
+    assert abs(result.result.h_max / float(expected) - 1.0) < 0.005
+
+
+def test_faults_are_results_and_the_node_takes_the_next_goal(start_stack, stack_client):
+    start_stack()
+    assert stack_client.stack_ready(READY)
+    d = design(stack_client)
+    broken = type(d)()
+    broken.design_id = "broken"
+    broken.leg_length = float("nan")
+    result = stack_client.simulate(broken, SimSettings())
+    assert not result.success and result.result.status == JumpResult.STATUS_REJECTED
+    assert "leg_length" in result.message
+    result = stack_client.simulate(d, SimSettings(force_scale=0.2))
+    assert result.result.status == JumpResult.STATUS_NO_JUMP
+    verdict = stack_client.verdict(d.design_id)
+    assert verdict is not None and not verdict.passed
+    ok = stack_client.simulate(design(stack_client), SimSettings())
+    assert ok.success
+
+
+def test_cancel_half_way(start_stack, stack_client):
+    start_stack(params={"sim_node": {"real_time_factor": 1.0}})
+    assert stack_client.stack_ready(READY)
+    d = design(stack_client, l=1.0)
+    action = stack_client._action
+    goal = action.send_goal_async(SimulateJump.Goal(design=d, settings=SimSettings()))
+    deadline = time.monotonic() + 10.0
+    while not goal.done() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    handle = goal.result()
+    time.sleep(0.5)  # half way up the stroke, in real time
+    handle.cancel_goal_async()
+    done = threading.Event()
+    result_future = handle.get_result_async()
+    result_future.add_done_callback(lambda _: done.set())
+    assert done.wait(10.0)
+    result = result_future.result().result
+    assert result.result.status == JumpResult.STATUS_CANCELLED
+    assert result.result.steps > 0
+
+
+def test_killed_sim_node_leaves_a_missing_verdict(start_stack, stack_client):
+    stack = start_stack(params={"sim_node": {"real_time_factor": 1.0},
+                                "monitor_node": {"result_timeout": 1.5}})
+    assert stack_client.stack_ready(READY)
+    d = design(stack_client, l=1.0)
+    stack_client._action.send_goal_async(SimulateJump.Goal(design=d, settings=SimSettings()))
+    time.sleep(1.0)  # the run is under way (real time)
+    stack.processes["sim_node"].kill()
+    verdict = stack_client.verdict(d.design_id, timeout_sec=15.0)
+    assert verdict is not None, "the monitor reported nothing"
+    assert verdict.missing and not verdict.passed
+    assert "MISSING" in verdict.reason
+
+
+def test_auto_mode_simulates_every_design(start_stack, stack_client):
+    start_stack(params={"sim_node": {"auto_simulate": True},
+                        "monitor_node": {"expect_every_design": True}})
+    assert stack_client.stack_ready(READY)
+    d = design(stack_client, l=0.05, j_hat=1.5, m_hat=1.0)
+    verdict = stack_client.verdict(d.design_id, timeout_sec=30.0)
+    assert verdict is not None and verdict.passed, verdict
+
+
+def test_jumpctl_jump_exit_codes_and_json(start_stack):
+    start_stack()
+    passed = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.1", "--mass-rate",
+                         "1.9", "--json")
+    assert passed.returncode == 0, passed.stderr
+    report = json.loads(passed.stdout)
+    assert set(report) == {"design", "sim", "verdict"}
+    assert report["verdict"]["passed"] is True
+    assert abs(report["sim"]["h_max"] / report["design"]["h_max"] - 1.0) < 0.005
+    for key in ("h_max", "v_liftoff", "e_los", "peak_leg_load_stroke", "peak_leg_load_landing"):
+        assert key in report["sim"]
+    failed = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.1", "--mass-rate",
+                         "1.9", "--force-scale", "0.9")
+    assert failed.returncode == 1, failed.stderr
+    assert "FAIL" in failed.stdout and "predicted" in failed.stdout
+    refused = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "-1")
+    assert refused.returncode == 2 and "leg_length" in refused.stderr
