@@ -16,8 +16,8 @@ test: setup
 	@$(ENV) && python -m pytest -p no:cacheprovider jump_design_pkg/test jump_sim_pkg/test tests
 
 bench: setup
-	@$(ENV) && python bench/bench_design_service.py && python bench/bench_design_library.py \
-	  && python bench/bench_sim.py
+	@$(ENV) && cd bench && python bench_design_service.py && python bench_design_library.py \
+	  && python bench_sim.py
 
 clean:
 	rm -rf build install log .venv

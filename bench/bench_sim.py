@@ -1,0 +1,79 @@
+"""One jump at l = 1 m: through the sim node (state at 1 kHz of sim time) against the same
+MuJoCo model stepped in a bare Python loop, in one run; and `jumpctl jump` latency."""
+
+import pathlib
+import statistics
+import subprocess
+import time
+
+import mujoco
+
+import common  # noqa: F401  (domain and discovery range)
+from jump_design_pkg import model
+from jump_msgs_defs.msg import SimSettings
+from jump_msgs_defs.srv import ComputeDesign
+from jump_sim_pkg.client import StackClient
+from jump_sim_pkg.jump import JumpSimulation, Landing, SimConfig, run_jump
+from jump_sim_pkg.robot import RobotSpec
+from jump_sim_pkg.stack import Stack
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+REPEAT = 5
+
+
+def robot() -> RobotSpec:
+    d = model.solve_design(1.0, jump_rate=0.92, mass_rate=1.9)[0]
+    return RobotSpec(1.0, float(d.l_acc), float(d.d), float(d.m_b), float(d.m_l), float(d.F),
+                     float(d.k_leg), d.constants.g)
+
+
+def bare_loop(steps: int) -> float:
+    sim = JumpSimulation(robot())
+    m, d = sim.model, sim.data
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        mujoco.mj_step(m, d)
+    return time.perf_counter() - t0
+
+
+def main() -> None:
+    core = run_jump(robot(), SimConfig(sample_period=0.0))
+    steps = core.steps
+    sim_time = steps * core.timestep
+    bare = min(bare_loop(steps) for _ in range(REPEAT))
+    core_wall = min(run_jump(robot(), SimConfig(sample_period=0.0)).wall_time
+                    for _ in range(REPEAT))
+    print(f"one jump at l = 1 m: {steps} steps of {core.timestep:.3g} s, {sim_time:.3f} s sim time")
+    print(f"bare Python loop of mj_step:          {bare * 1e3:7.1f} ms")
+    print(f"pure core run_jump (no ROS):          {core_wall * 1e3:7.1f} ms  ratio {core_wall / bare:.2f}")
+    with Stack(log_file=subprocess.DEVNULL):
+        with StackClient("bench_sim") as client:
+            assert client.stack_ready(30.0)
+            node_walls, round_trips = [], []
+            for _ in range(REPEAT):
+                response = client.design(ComputeDesign.Request(jump_rate=0.92, leg_length=1.0,
+                                                               mass_rate=1.9))
+                t0 = time.perf_counter()
+                result = client.simulate(response.design, SimSettings())
+                round_trips.append(time.perf_counter() - t0)
+                assert result.success
+                node_walls.append(result.result.wall_time)
+            node = min(node_walls)
+            trip = min(round_trips)
+            print(f"sim node, state at 1 kHz sim time:    {node * 1e3:7.1f} ms  ratio {node / bare:.2f}"
+                  f"  ({sim_time / node:.0f}x faster than real time)")
+            print(f"action round trip from a client:      {trip * 1e3:7.1f} ms  ratio {trip / bare:.2f}")
+            latencies = []
+            for _ in range(REPEAT):
+                t0 = time.perf_counter()
+                done = subprocess.run([str(ROOT / "jumpctl"), "jump", "--jump-rate", "0.92",
+                                       "--leg-length", "1", "--mass-rate", "1.9", "--json"],
+                                      capture_output=True)
+                latencies.append(time.perf_counter() - t0)
+                assert done.returncode == 0, done.stderr
+            print(f"./jumpctl jump with the stack up:     median {statistics.median(latencies):.2f} s"
+                  f" (min {min(latencies):.2f} s) over {REPEAT}")
+
+
+if __name__ == "__main__":
+    main()
