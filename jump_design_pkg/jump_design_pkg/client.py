@@ -40,19 +40,15 @@ class RosClient:
         self._thread.start()
 
     def _spin(self) -> None:
-        while self.context.ok():
-            try:
-                self._executor.spin_once(timeout_sec=0.05)
-            except Exception:  # noqa: BLE001 - context shut down under us while closing
-                if self.context.ok():
-                    raise
-                return
+        try:
+            self._executor.spin()
+        except Exception:  # noqa: BLE001 - the context was shut down under us while closing
+            if self.context.ok():
+                raise
 
     def close(self) -> None:
         """Stop the executor thread, destroy the node and shut the context down."""
-        self.context.try_shutdown() if hasattr(self.context, "try_shutdown") else None
-        if self.context.ok():
-            self.context.shutdown()
+        self.context.try_shutdown()
         self._thread.join(timeout=2.0)
         self._executor.shutdown(timeout_sec=0.5)
         self.node.destroy_node()
