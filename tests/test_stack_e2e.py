@@ -137,7 +137,7 @@ def test_auto_mode_simulates_every_design(start_stack, stack_client):
     assert verdict is not None and verdict.passed, verdict
 
 
-def test_jumpctl_jump_exit_codes_and_json(start_stack):
+def test_jumpctl_jump_exit_codes_json_and_render(start_stack, tmp_path):
     start_stack()
     passed = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.1", "--mass-rate",
                          "1.9", "--json")
@@ -152,5 +152,10 @@ def test_jumpctl_jump_exit_codes_and_json(start_stack):
                          "1.9", "--force-scale", "0.9")
     assert failed.returncode == 1, failed.stderr
     assert "FAIL" in failed.stdout and "predicted" in failed.stdout
+    film = tmp_path / "jump.png"
+    rendered = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.01", "--mass-rate",
+                           "1.9", "--render", str(film))
+    assert rendered.returncode == 0, rendered.stderr
+    assert film.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and film.stat().st_size > 50_000
     refused = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "-1")
     assert refused.returncode == 2 and "leg_length" in refused.stderr

@@ -294,11 +294,13 @@ class _Pacer:
 def run_jump(robot: RobotSpec, config: SimConfig = SimConfig(),
              on_sample: Optional[Callable[[Sample], None]] = None,
              on_phase: Optional[Callable[[Sample], None]] = None,
-             should_stop: Optional[Callable[[], bool]] = None) -> JumpOutcome:
+             should_stop: Optional[Callable[[], bool]] = None,
+             on_start: Optional[Callable[["JumpSimulation"], None]] = None) -> JumpOutcome:
     """Simulate one whole jump and measure it.
 
     on_sample gets the state every config.sample_period of sim time, on_phase at every phase
-    change; should_stop is polled about every millisecond of wall time and cancels the run.
+    change; should_stop is polled about every millisecond of wall time and cancels the run;
+    on_start gets the simulation before the first step (to render from its model and data).
     Faults come back as an outcome with a status, never as an exception.
     """
     wall_start = time.perf_counter()
@@ -310,6 +312,8 @@ def run_jump(robot: RobotSpec, config: SimConfig = SimConfig(),
                           contact_stiffness=sim.contact_stiffness,
                           stop_stiffness=sim.stop_stiffness, damping_ratio=config.damping_ratio,
                           force_scale=config.force_scale, landing=config.landing)
+    if on_start is not None:
+        on_start(sim)
     try:
         runner = _Runner(sim, outcome, on_sample, on_phase, should_stop)
     except ValueError as error:

@@ -135,7 +135,7 @@ def build_model(robot: RobotSpec, force_scale: float, timestep: float,
     spec.visual.global_.offheight = 720
 
     world = spec.worldbody
-    world.add_geom(name="ground", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[2.0, 2.0, 0.1],
+    world.add_geom(name="ground", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[50.0, 50.0, 0.1],
                    condim=1, solref=contact_solref, solimp=impedance, rgba=[0.75, 0.8, 0.85, 1])
     world.add_light(name="sun", pos=[0.0, -2.0, 4.0], dir=[0.0, 0.5, -1.0])
     world.add_camera(name="side", pos=[0.0, -4.5, 1.6], xyaxes=[1, 0, 0, 0, 0.2, 1])
@@ -152,7 +152,7 @@ def build_model(robot: RobotSpec, force_scale: float, timestep: float,
     leg.add_geom(name="column", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
                  fromto=[0.0, 0.0, FOOT_RADIUS, 0.0, 0.0, 1.0],
                  size=[max(radius, 0.01), 0.0, 0.0], contype=0, conaffinity=0,
-                 rgba=[0.7, 0.7, 0.75, 1])
+                 rgba=[0.15, 0.3, 0.6, 1])
 
     body = leg.add_body(name="body", pos=[0.0, 0.0, 1.0 + BODY_HALF_SIZE])
     body.explicitinertial = True
