@@ -67,7 +67,7 @@ BRAKE_GAIN = 50.0  # [-]
 MIN_TIMESTEP = 1e-8  # [sqrt(l/g)]
 MAX_STEPS = 5_000_000  # [-]
 # Flight is stepped in chunks of this many steps, replayed one by one around the apex.
-FLIGHT_CHUNK = 16  # [steps]
+FLIGHT_CHUNK = 64  # [steps]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -483,18 +483,19 @@ class _Runner:
         saved = np.empty(state_size)
         spec = mujoco.mjtState.mjSTATE_INTEGRATION
         while True:
-            # Chunks of steps while the CoM still rises clearly; the apex chunk is replayed.
-            if self.sample_dt == math.inf or self.sample_dt > FLIGHT_CHUNK * sim.dt:
+            # Chunks of steps (in C) while the CoM still rises, ending short of the next state
+            # sample; the chunk that passes the apex is replayed step by step.
+            room = (self.next_sample - sim.data.time) / sim.dt - 1.0  # steps before a sample
+            chunk = FLIGHT_CHUNK if room >= FLIGHT_CHUNK else int(room)
+            if chunk >= 2:
                 mujoco.mj_getState(sim.model, sim.data, saved, spec)
-                steps_before = self.steps
-                mujoco.mj_step(sim.model, sim.data, nstep=FLIGHT_CHUNK)
-                self.steps += FLIGHT_CHUNK
+                mujoco.mj_step(sim.model, sim.data, nstep=chunk)
                 _, v = sim.com()
-                if v > 0.0 and sim.ground_force() <= 0.0 and sim.data.time < self.next_sample:
+                if v > 0.0 and sim.ground_force() <= 0.0:
+                    self.steps += chunk
                     self.housekeeping()
                     continue
                 mujoco.mj_setState(sim.model, sim.data, saved, spec)
-                self.steps = steps_before
             z_prev, v_prev = sim.com()
             self.step()
             z, v = sim.com()
