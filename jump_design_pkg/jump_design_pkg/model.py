@@ -69,6 +69,13 @@ FORCE_MASS_RATE_RANGE = (1e-9, 1e12)  # [-]
 OPTIMUM_TOLERANCE = 1e-9  # bracket width on m_hat at which the optimum search stops [-]
 
 
+def _as_float(x: ArrayLike):
+    """x as float data: a scalar stays a scalar (numpy's 0-d arrays are slow), else an array."""
+    if isinstance(x, (float, np.floating)):
+        return x
+    return np.asarray(x, dtype=float)
+
+
 class DesignError(ValueError):
     """A design request that the model cannot answer; names the field and the reason."""
 
@@ -82,60 +89,60 @@ class DesignError(ValueError):
 
 def actuator_mass_ratio(m_hat: ArrayLike, k_act: ArrayLike) -> np.ndarray:
     """Eq. (17): rho_act = m_act/m_fra = sqrt(k_act / (m_hat (m_hat+1))) - 1 [-]."""
-    m_hat = np.asarray(m_hat, dtype=float)
+    m_hat = _as_float(m_hat)
     return np.sqrt(k_act / (m_hat * (m_hat + 1.0))) - 1.0
 
 
 def max_mass_rate(k_act: ArrayLike) -> np.ndarray:
     """The m_hat at which rho_act reaches 0, root of m_hat (m_hat+1) = k_act [-]."""
-    return 0.5 * (np.sqrt(1.0 + 4.0 * np.asarray(k_act, dtype=float)) - 1.0)
+    return 0.5 * (np.sqrt(1.0 + 4.0 * _as_float(k_act)) - 1.0)
 
 
 def leg_diameter(m_hat: ArrayLike, l: ArrayLike, c: Constants = Constants()) -> np.ndarray:
     """Eq. (13): leg diameter at which Euler buckling load equals the design load [m]."""
-    m_hat = np.asarray(m_hat, dtype=float)
+    m_hat = _as_float(m_hat)
     rho_act = actuator_mass_ratio(m_hat, c.k_act)
     return np.sqrt(64.0 * m_hat * c.k_loa * c.rho_fra * c.g * (rho_act + 1.0)
-                   * np.asarray(l, dtype=float) ** 3 / (c.n * math.pi ** 2 * c.e))
+                   * _as_float(l) ** 3 / (c.n * math.pi ** 2 * c.e))
 
 
 def total_mass(m_hat: ArrayLike, l: ArrayLike, c: Constants = Constants()) -> np.ndarray:
     """Eqs. (14)(15): M = 64 C k_loa rho_fra^2 g (rho_act+1)^2 l^4 / (n pi E) [kg]."""
-    m_hat = np.asarray(m_hat, dtype=float)
+    m_hat = _as_float(m_hat)
     rho_act = actuator_mass_ratio(m_hat, c.k_act)
     return (64.0 * m_hat * (m_hat + 1.0) * c.k_loa * c.rho_fra ** 2 * c.g * (rho_act + 1.0) ** 2
-            * np.asarray(l, dtype=float) ** 4 / (c.n * math.pi * c.e))
+            * _as_float(l) ** 4 / (c.n * math.pi * c.e))
 
 
 def buckling_load(d: ArrayLike, l: ArrayLike, c: Constants = Constants()) -> np.ndarray:
     """Eq. (11): P_buc = n pi^2 E I / l^2 with I = pi d^4 / 64 [N]."""
-    second_moment = math.pi * np.asarray(d, dtype=float) ** 4 / 64.0
-    return c.n * math.pi ** 2 * c.e * second_moment / np.asarray(l, dtype=float) ** 2
+    second_moment = math.pi * _as_float(d) ** 4 / 64.0
+    return c.n * math.pi ** 2 * c.e * second_moment / _as_float(l) ** 2
 
 
 # --- Jumping force mass rate (18)-(23) -------------------------------------------------------
 
 def loss_coefficient(m_hat: ArrayLike) -> np.ndarray:
     """Eq. (19): e_los = m_hat / (m_hat + 1), velocity ratio of the inelastic catch [-]."""
-    m_hat = np.asarray(m_hat, dtype=float)
+    m_hat = _as_float(m_hat)
     return m_hat / (m_hat + 1.0)
 
 
 def force_for_jump_rate(j_hat: ArrayLike, m_hat: ArrayLike, m_total: ArrayLike,
                         g: float = STANDARD_GRAVITY) -> np.ndarray:
     """Eq. (23): F = M g (J (m+1)^2 + m^2) / (m^2 + m), the force that reaches J [N]."""
-    m_hat = np.asarray(m_hat, dtype=float)
-    return (np.asarray(m_total, dtype=float) * g
-            * (np.asarray(j_hat, dtype=float) * (m_hat + 1.0) ** 2 + m_hat ** 2)
+    m_hat = _as_float(m_hat)
+    return (_as_float(m_total) * g
+            * (_as_float(j_hat) * (m_hat + 1.0) ** 2 + m_hat ** 2)
             / (m_hat ** 2 + m_hat))
 
 
 def jump_rate_for_force(force: ArrayLike, m_hat: ArrayLike, m_total: ArrayLike,
                         g: float = STANDARD_GRAVITY) -> np.ndarray:
     """Eq. (22): J = (F (m^2+m) - M g m^2) / (M g (m+1)^2); may be <= 0 (no jump) [-]."""
-    m_hat = np.asarray(m_hat, dtype=float)
-    weight = np.asarray(m_total, dtype=float) * g
-    return ((np.asarray(force, dtype=float) * (m_hat ** 2 + m_hat) - weight * m_hat ** 2)
+    m_hat = _as_float(m_hat)
+    weight = _as_float(m_total) * g
+    return ((_as_float(force) * (m_hat ** 2 + m_hat) - weight * m_hat ** 2)
             / (weight * (m_hat + 1.0) ** 2))
 
 
@@ -145,27 +152,27 @@ def force_mass_rate_for_jump_rate(j_hat: ArrayLike, m_hat: ArrayLike,
 
     Independent of l and M: the reason F_hat is the same at every leg length.
     """
-    m_hat = np.asarray(m_hat, dtype=float)
+    m_hat = _as_float(m_hat)
     rho_act = actuator_mass_ratio(m_hat, k_act)
-    return ((rho_act + 1.0) * (np.asarray(j_hat, dtype=float) * (m_hat + 1.0) ** 2 + m_hat ** 2)
+    return ((rho_act + 1.0) * (_as_float(j_hat) * (m_hat + 1.0) ** 2 + m_hat ** 2)
             / (rho_act * m_hat))
 
 
 def jump_rate_for_force_mass_rate(f_hat: ArrayLike, m_hat: ArrayLike,
                                   k_act: ArrayLike) -> np.ndarray:
     """Eq. (22) with F = F_hat m_act g: the J a given F_hat reaches; <= 0 means no jump [-]."""
-    m_hat = np.asarray(m_hat, dtype=float)
+    m_hat = _as_float(m_hat)
     rho_act = actuator_mass_ratio(m_hat, k_act)
-    return ((np.asarray(f_hat, dtype=float) * rho_act * m_hat / (rho_act + 1.0) - m_hat ** 2)
+    return ((_as_float(f_hat) * rho_act * m_hat / (rho_act + 1.0) - m_hat ** 2)
             / (m_hat + 1.0) ** 2)
 
 
 def stroke_velocity(force: ArrayLike, m_hat: ArrayLike, m_total: ArrayLike, l_acc: ArrayLike,
                     g: float = STANDARD_GRAVITY) -> np.ndarray:
     """Eq. (20): v_acc = sqrt(2 l_acc (F (m+1) - m M g) / (m M)); NaN where it cannot lift [m/s]."""
-    m_hat = np.asarray(m_hat, dtype=float)
-    m_total = np.asarray(m_total, dtype=float)
-    net = 2.0 * np.asarray(l_acc, dtype=float) * (np.asarray(force, dtype=float) * (m_hat + 1.0)
+    m_hat = _as_float(m_hat)
+    m_total = _as_float(m_total)
+    net = 2.0 * _as_float(l_acc) * (_as_float(force) * (m_hat + 1.0)
                                                    - m_hat * m_total * g) / (m_hat * m_total)
     with np.errstate(invalid="ignore"):
         return np.sqrt(np.where(net > 0.0, net, np.nan))
@@ -200,8 +207,8 @@ def _search_bounds(k_act: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
 def optimal_mass_rate_min_force(j_hat: ArrayLike, k_act: ArrayLike = Constants.k_act,
                                 tol: float = OPTIMUM_TOLERANCE) -> tuple[np.ndarray, np.ndarray]:
     """The m_hat minimising F_hat at a given J (paper Fig. 7); returns (m_hat, F_hat there)."""
-    j_hat, k_act = np.broadcast_arrays(np.asarray(j_hat, dtype=float),
-                                       np.asarray(k_act, dtype=float))
+    j_hat, k_act = np.broadcast_arrays(_as_float(j_hat),
+                                       _as_float(k_act))
     lo, up = _search_bounds(k_act)
     best = _golden_section_min(lambda m: force_mass_rate_for_jump_rate(j_hat, m, k_act),
                                lo, up, tol)
@@ -211,8 +218,8 @@ def optimal_mass_rate_min_force(j_hat: ArrayLike, k_act: ArrayLike = Constants.k
 def optimal_mass_rate_max_jump(f_hat: ArrayLike, k_act: ArrayLike = Constants.k_act,
                                tol: float = OPTIMUM_TOLERANCE) -> tuple[np.ndarray, np.ndarray]:
     """The m_hat maximising J at a given F_hat (paper Fig. 8); returns (m_hat, J there)."""
-    f_hat, k_act = np.broadcast_arrays(np.asarray(f_hat, dtype=float),
-                                       np.asarray(k_act, dtype=float))
+    f_hat, k_act = np.broadcast_arrays(_as_float(f_hat),
+                                       _as_float(k_act))
     lo, up = _search_bounds(k_act)
     best = _golden_section_min(lambda m: -jump_rate_for_force_mass_rate(f_hat, m, k_act),
                                lo, up, tol)
@@ -260,9 +267,9 @@ class Design:
 def design_from_force(force: ArrayLike, m_hat: ArrayLike, l: ArrayLike,
                       c: Constants = Constants()) -> Design:
     """All derived quantities of the robot of leg length l, mass rate m_hat and force F."""
-    m_hat = np.asarray(m_hat, dtype=float)
-    l = np.asarray(l, dtype=float)
-    force = np.asarray(force, dtype=float)
+    m_hat = _as_float(m_hat)
+    l = _as_float(l)
+    force = _as_float(force)
     rho_act = actuator_mass_ratio(m_hat, c.k_act)
     d = leg_diameter(m_hat, l, c)
     m_l = math.pi * l * d ** 2 * c.rho_fra * (rho_act + 1.0)  # eq. (9), as printed
@@ -295,10 +302,10 @@ def design_for_jump_rate(j_hat: ArrayLike, m_hat: ArrayLike, l: ArrayLike,
 def design_for_force_mass_rate(f_hat: ArrayLike, m_hat: ArrayLike, l: ArrayLike,
                                c: Constants = Constants()) -> Design:
     """The robot of leg length l and mass rate m_hat whose actuator has F_hat (22)."""
-    m_hat = np.asarray(m_hat, dtype=float)
+    m_hat = _as_float(m_hat)
     rho_act = actuator_mass_ratio(m_hat, c.k_act)
     m_act = rho_act * total_mass(m_hat, l, c) / ((rho_act + 1.0) * (m_hat + 1.0))
-    return design_from_force(np.asarray(f_hat, dtype=float) * m_act * c.g, m_hat, l, c)
+    return design_from_force(_as_float(f_hat) * m_act * c.g, m_hat, l, c)
 
 
 # --- One validated design, as the service answers it ----------------------------------------
