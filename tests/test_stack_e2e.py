@@ -159,3 +159,27 @@ def test_jumpctl_jump_exit_codes_json_and_render(start_stack, tmp_path):
     assert film.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and film.stat().st_size > 50_000
     refused = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "-1")
     assert refused.returncode == 2 and "leg_length" in refused.stderr
+
+
+def test_monitor_ignores_phase_events_that_arrive_after_the_result(start_stack, stack_client):
+    start_stack(nodes=("monitor_node",), params={"monitor_node": {"result_timeout": 0.5}})
+    node = stack_client.node
+    results = node.create_publisher(JumpResult, "/jump/result", RELIABLE_EVENTS)
+    phases = node.create_publisher(JumpState, "/jump/phase", RELIABLE_EVENTS)
+    assert stack_client.wait_for_monitor(READY)
+    deadline = time.monotonic() + 10.0
+    while node.count_subscribers("/jump/phase") == 0 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    result = JumpResult(design_id="late-phase", status=JumpResult.STATUS_OK)
+    result.design.design_id = "late-phase"
+    results.publish(result)
+    verdict = stack_client.verdict("late-phase")
+    assert verdict is not None and not verdict.missing  # judged (it fails: an empty design)
+    phases.publish(JumpState(design_id="late-phase", phase=JumpState.PHASE_SETTLED))
+    time.sleep(1.5)  # three timeouts: a re-armed deadline would have fired by now
+    assert not stack_client.verdict("late-phase", timeout_sec=0.0).missing
+    # a new run of the same design (it starts crouched) is watched again
+    phases.publish(JumpState(design_id="late-phase", phase=JumpState.PHASE_CROUCHED))
+    deadline = time.monotonic() + 5.0
+    while not stack_client.verdict("late-phase", timeout_sec=0.1).missing:
+        assert time.monotonic() < deadline, "the new run's missing result was not reported"

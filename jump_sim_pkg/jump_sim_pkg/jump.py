@@ -163,6 +163,10 @@ class _Diverged(Exception):
     pass
 
 
+class _Timeout(Exception):
+    pass
+
+
 class JumpSimulation:
     """A robot's MuJoCo model and data with named readouts, in SI units.
 
@@ -411,14 +415,13 @@ class _Runner:
                 return
             self.land()
         except _Timeout:
-            self.out.status = Status.TIMEOUT if self.out.status == Status.OK else self.out.status
+            spent = f"{self.seconds():.4g} s of sim time ({self.steps} steps)"
             if self.phase in (Phase.CROUCHED, Phase.STROKE):
                 self.out.status = Status.NO_JUMP
-                self.out.message = (f"the robot never left the ground within "
-                                    f"{self.seconds():.4g} s of sim time ({self.steps} steps)")
+                self.out.message = f"the robot never left the ground within {spent}"
             else:
-                self.out.message = (f"run limit reached during {self.phase.name.lower()} at "
-                                    f"{self.seconds():.4g} s of sim time ({self.steps} steps)")
+                self.out.status = Status.TIMEOUT
+                self.out.message = f"run limit reached during {self.phase.name.lower()} at {spent}"
 
     def crouch(self) -> None:
         sim = self.sim
@@ -544,6 +547,3 @@ class _Runner:
         self.enter(Phase.SETTLED)
         out.message = "jumped, landed and settled"
 
-
-class _Timeout(Exception):
-    pass

@@ -16,6 +16,7 @@ import argparse
 import contextlib
 import json
 import math
+import subprocess
 import sys
 from typing import Optional
 
@@ -96,7 +97,6 @@ def stack_for_call(client, nodes: tuple[str, ...], ready, params: Optional[dict]
         yield
         return
     from jump_sim_pkg.stack import Stack
-    import subprocess
     with Stack(nodes=nodes, params=params, log_file=subprocess.DEVNULL):
         if not ready(START_WAIT):
             raise RuntimeError(f"started {', '.join(nodes)} but they did not come up within "

@@ -42,6 +42,9 @@ class MonitorNode(Node):
             description="expect a result for every design heard (sim node in auto mode)"))
         self._designs: "collections.OrderedDict[str, DesignMsg]" = collections.OrderedDict()
         self._deadlines: dict[str, float] = {}  # design id -> monotonic time it is missing
+        # Runs whose result is in: a phase event of theirs that arrives after the result (the
+        # two topics are not ordered) must not re-arm a deadline. A new run starts CROUCHED.
+        self._finished: "collections.OrderedDict[str, None]" = collections.OrderedDict()
         self._verdict_pub = self.create_publisher(JumpVerdict, VERDICT_TOPIC, RELIABLE_EVENTS)
         self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", RELIABLE_EVENTS)
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, LATCHED_DESIGN)
@@ -66,10 +69,16 @@ class MonitorNode(Node):
             self._arm(design.design_id)
 
     def _on_phase(self, state: JumpState) -> None:
-        self._arm(state.design_id)  # a run is under way: news re-arms its deadline
+        if state.phase == JumpState.PHASE_CROUCHED:
+            self._finished.pop(state.design_id, None)
+        if state.design_id not in self._finished:
+            self._arm(state.design_id)  # a run is under way: news re-arms its deadline
 
     def _on_result(self, result: JumpResult) -> None:
         self._deadlines.pop(result.design_id, None)
+        self._finished[result.design_id] = None
+        while len(self._finished) > KEPT_DESIGNS:
+            self._finished.popitem(last=False)
         design = self._designs.get(result.design_id)
         note = ""
         if design is None:

@@ -110,11 +110,11 @@ class SimNode(Node):
         def pick(goal_value: float, name: str) -> float:
             return float(goal_value) if goal_value != 0.0 else self.get_parameter(name).value
 
-        landing = (Landing(settings.landing_mode) if settings.landing_mode in
-                   {int(m) for m in Landing} else None)
         if settings.landing_mode == SimSettings.LANDING_DEFAULT:
             landing = convert.LANDING_NAMES[self.get_parameter("landing_mode").value]
-        if landing is None:
+        elif settings.landing_mode in {int(mode) for mode in Landing}:
+            landing = Landing(settings.landing_mode)
+        else:
             raise ValueError(f"settings.landing_mode: unknown value {settings.landing_mode}")
         rate = self.get_parameter("publish_rate").value
         return SimConfig(force_scale=pick(settings.force_scale, "force_scale"),
