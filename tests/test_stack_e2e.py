@@ -137,8 +137,9 @@ def test_auto_mode_simulates_every_design(start_stack, stack_client):
     assert verdict is not None and verdict.passed, verdict
 
 
-def test_jumpctl_jump_exit_codes_json_and_render(start_stack, tmp_path):
+def test_jumpctl_jump_exit_codes_json_and_render(start_stack, stack_client, tmp_path):
     start_stack()
+    assert stack_client.stack_ready(READY)  # jumpctl must find this stack, not start its own
     passed = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.1", "--mass-rate",
                          "1.9", "--json")
     assert passed.returncode == 0, passed.stderr

@@ -53,6 +53,10 @@ class RosClient:
         self._executor.shutdown(timeout_sec=0.5)
         self.node.destroy_node()
 
+    def nodes_seen(self, names) -> list[str]:
+        """Which of the given node names the ROS graph shows now."""
+        return sorted(set(names) & set(self.node.get_node_names()))
+
     def __enter__(self):
         return self
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import threading
+import time
 from typing import Optional
 
 from rclpy.action import ActionClient
@@ -34,23 +35,25 @@ class StackClient(DesignClient):
             self._verdict_arrived.notify_all()
 
     def stack_ready(self, timeout_sec: float) -> bool:
-        """True once design service, sim action and a monitor are all there."""
-        if not self.wait_for_service(timeout_sec) or not self._action.wait_for_server(
-                timeout_sec=timeout_sec):
-            return False
-        return self.wait_for_monitor(timeout_sec)
+        """True once design service, sim action and a monitor are all there (one deadline)."""
+        deadline = time.monotonic() + timeout_sec
+
+        def left() -> float:
+            return max(0.0, deadline - time.monotonic())
+
+        return (self.wait_for_service(left()) and self._action.wait_for_server(timeout_sec=left())
+                and self.wait_for_monitor(left()))
 
     def wait_for_monitor(self, timeout_sec: float) -> bool:
         """True once a monitor listens to results and our verdict subscription is matched."""
-        done = threading.Event()
-        end = timeout_sec
-        while end > 0.0:
+        deadline = time.monotonic() + timeout_sec
+        while True:
             if (self.node.count_subscribers(RESULT_TOPIC) > 0
                     and self.node.count_publishers(VERDICT_TOPIC) > 0):
                 return True
-            done.wait(0.02)
-            end -= 0.02
-        return False
+            if time.monotonic() >= deadline:
+                return False
+            time.sleep(0.02)
 
     def simulate(self, design: DesignMsg, settings: SimSettings,
                  timeout_sec: float = 600.0) -> Optional[SimulateJump.Result]:

@@ -92,8 +92,19 @@ def design_table(design: dict) -> str:
 
 @contextlib.contextmanager
 def stack_for_call(client, nodes: tuple[str, ...], ready, params: Optional[dict] = None):
-    """Yield; first start `nodes` for this call unless ready(DISCOVERY_WAIT) says they are up."""
+    """Yield with `nodes` serving: a running stack where one answers, else one for this call.
+
+    A stack whose nodes are in the ROS graph but not yet all discovered is waited for, not
+    duplicated: two design services or sim nodes in one domain would answer the same call.
+    """
     if ready(DISCOVERY_WAIT):
+        yield
+        return
+    seen = client.nodes_seen(nodes)
+    if seen:
+        if not ready(START_WAIT):
+            raise RuntimeError(f"{', '.join(seen)} running, but the rest of {', '.join(nodes)} "
+                               f"did not answer within {START_WAIT:g} s")
         yield
         return
     from jump_sim_pkg.stack import Stack
@@ -191,7 +202,10 @@ def cmd_jump(args) -> int:
                             client.stack_ready):
             status, report = run_jump_call(client, args)
     print(json.dumps(report, indent=2) if args.json else jump_table(report))
-    if args.render:
+    if args.render and report["sim"]["status"] != JumpResult.STATUS_OK:
+        print(f"jumpctl: nothing rendered: the jump did not complete "
+              f"({report['sim']['message']})", file=sys.stderr)
+    elif args.render:
         from jump_sim_pkg.render import render_jump
         render_jump(report, args.render)
         print(f"rendered {args.render}", file=sys.stderr)

@@ -117,8 +117,11 @@ class MonitorNode(Node):
                                   message=verdict.reason[:200], hardware_id=design_id,
                                   values=figures)
         self._diag_pub.publish(DiagnosticArray(header=verdict.header, status=[status]))
-        log = self.get_logger().info if verdict.passed else self.get_logger().warning
-        log(f"design {design_id}: {verdict.reason}")
+        # one call site per severity: rclpy refuses a call site that changes severity
+        if verdict.passed:
+            self.get_logger().info(f"design {design_id}: {verdict.reason}")
+        else:
+            self.get_logger().warning(f"design {design_id}: {verdict.reason}")
 
 
 def main(args=None) -> None:
