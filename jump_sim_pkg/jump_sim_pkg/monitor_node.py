@@ -84,8 +84,12 @@ class MonitorNode(Node):
         if design is None:
             design = result.design
             note = " (design not heard on the design topic; judged against the echoed design)"
-        values = judge(design_msg_to_dict(design), result_to_dict(result), self.tolerances())
-        values["reason"] += note
+        try:
+            values = judge(design_msg_to_dict(design), result_to_dict(result), self.tolerances())
+            values["reason"] += note
+        except Exception as error:  # noqa: BLE001 - a bad result must not stop the monitor
+            values = {"passed": False, "reason": f"FAIL: the result could not be judged: "
+                                                 f"{type(error).__name__}: {error}"}
         self._publish(result.design_id, values)
 
     def _check_missing(self) -> None:

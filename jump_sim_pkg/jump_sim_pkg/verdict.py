@@ -54,11 +54,11 @@ def judge(design: dict, result: dict, tolerances: Tolerances) -> dict:
     for phase, load in loads.items():
         verdict[f"peak_leg_load_{phase}"] = load
         verdict[f"leg_load_margin_{phase}"] = p_buc / load if load > 0.0 else 0.0
-        if load > p_buc:
+        if not load <= p_buc:
             leg_ok = False
     verdict["leg_load_ok"] = leg_ok
     legs = ", ".join(f"{phase} load {load:.4g} N = {load / p_buc:.3g} P_buc"
-                     for phase, load in loads.items() if load > 0.0)
+                     for phase, load in loads.items() if load > 0.0 and p_buc > 0.0)
     if result.get("status", 0) != 0:
         verdict["passed"] = False
         verdict["reason"] = f"FAIL: the simulation did not complete: {result.get('message', '')}"

@@ -1,0 +1,55 @@
+"""The monitor's verdict logic, without ROS."""
+
+import math
+
+import pytest
+
+from jump_sim_pkg.verdict import Tolerances, judge, relative_error
+
+DESIGN = {"h_max": 0.092, "J_hat": 0.92, "v_jum": 1.3435, "e_los": 0.6552, "P_buc": 2.17e-1}
+
+
+def result(**changes):
+    base = {"status": 0, "message": "ok", "h_max": 0.092, "jump_rate": 0.92,
+            "v_liftoff": 1.3435, "e_los": 0.6552, "peak_leg_load_stroke": 0.04,
+            "peak_leg_load_landing": 0.1}
+    base.update(changes)
+    return base
+
+
+def test_agreement_passes_with_figures():
+    verdict = judge(DESIGN, result(h_max=0.092 * 1.004, jump_rate=0.92 * 1.004), Tolerances())
+    assert verdict["passed"] and verdict["leg_load_ok"]
+    assert verdict["h_max_rel_error"] == pytest.approx(0.004)
+    assert verdict["reason"].startswith("PASS") and "+0.400 %" in verdict["reason"]
+
+
+def test_beyond_tolerance_fails_and_says_which():
+    verdict = judge(DESIGN, result(e_los=0.6552 * 0.99), Tolerances())
+    assert not verdict["passed"]
+    assert "e_los" in verdict["reason"] and "h_max" not in verdict["reason"].split("FAIL: ")[1]
+
+
+def test_tolerances_are_per_figure():
+    loose = Tolerances(e_los=0.02)
+    assert judge(DESIGN, result(e_los=0.6552 * 0.99), loose)["passed"]
+
+
+def test_unfinished_simulation_fails_with_its_reason():
+    verdict = judge(DESIGN, result(status=3, message="simulation diverged"), Tolerances())
+    assert not verdict["passed"] and "diverged" in verdict["reason"]
+
+
+def test_leg_overload_is_a_separate_finding():
+    verdict = judge(DESIGN, result(peak_leg_load_landing=5.0), Tolerances())
+    assert verdict["passed"] and not verdict["leg_load_ok"]
+    assert verdict["leg_load_margin_landing"] == pytest.approx(0.217 / 5.0)
+    assert "EXCEEDS" in verdict["reason"]
+
+
+def test_degenerate_prediction_fails_instead_of_crashing():
+    empty = {key: 0.0 for key in DESIGN}
+    verdict = judge(empty, result(), Tolerances())
+    assert not verdict["passed"] and not verdict["leg_load_ok"]
+    assert math.isinf(verdict["h_max_rel_error"])
+    assert relative_error(float("nan"), 1.0) == math.inf
