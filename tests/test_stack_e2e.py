@@ -169,7 +169,8 @@ def test_monitor_ignores_phase_events_that_arrive_after_the_result(start_stack, 
     phases = node.create_publisher(JumpState, "/jump/phase", RELIABLE_EVENTS)
     assert stack_client.wait_for_monitor(READY)
     deadline = time.monotonic() + 10.0
-    while node.count_subscribers("/jump/phase") == 0 and time.monotonic() < deadline:
+    while (results.get_subscription_count() == 0 or phases.get_subscription_count() == 0) \
+            and time.monotonic() < deadline:
         time.sleep(0.05)
     result = JumpResult(design_id="late-phase", status=JumpResult.STATUS_OK)
     result.design.design_id = "late-phase"

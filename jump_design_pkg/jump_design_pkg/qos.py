@@ -13,5 +13,11 @@ RELIABLE_EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=50,
                              reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.VOLATILE)
 
+# Verdicts: reliable, and kept (transient local) so that a client whose subscription is matched
+# only after the verdict went out, or that asks later, still receives it.
+KEPT_VERDICTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                           reliability=ReliabilityPolicy.RELIABLE,
+                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
 # High-rate state streams (JumpState, JointState): the newest sample is what counts.
 SENSOR_STATE = qos_profile_sensor_data

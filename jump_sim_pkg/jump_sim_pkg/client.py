@@ -9,7 +9,7 @@ from typing import Optional
 from rclpy.action import ActionClient
 
 from jump_design_pkg.client import DesignClient, wait_for
-from jump_design_pkg.qos import RELIABLE_EVENTS
+from jump_design_pkg.qos import KEPT_VERDICTS
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpVerdict, SimSettings
@@ -26,8 +26,8 @@ class StackClient(DesignClient):
         self._action = ActionClient(self.node, SimulateJump, ACTION_NAME)
         self._verdicts: dict[str, JumpVerdict] = {}
         self._verdict_arrived = threading.Condition()
-        self.node.create_subscription(JumpVerdict, VERDICT_TOPIC, self._on_verdict,
-                                      RELIABLE_EVENTS)
+        self._verdict_sub = self.node.create_subscription(JumpVerdict, VERDICT_TOPIC,
+                                                          self._on_verdict, KEPT_VERDICTS)
 
     def _on_verdict(self, verdict: JumpVerdict) -> None:
         with self._verdict_arrived:
@@ -49,7 +49,7 @@ class StackClient(DesignClient):
         deadline = time.monotonic() + timeout_sec
         while True:
             if (self.node.count_subscribers(RESULT_TOPIC) > 0
-                    and self.node.count_publishers(VERDICT_TOPIC) > 0):
+                    and self._verdict_sub.get_publisher_count() > 0):  # matched, not just seen
                 return True
             if time.monotonic() >= deadline:
                 return False
@@ -58,6 +58,8 @@ class StackClient(DesignClient):
     def simulate(self, design: DesignMsg, settings: SimSettings,
                  timeout_sec: float = 600.0) -> Optional[SimulateJump.Result]:
         """Send a SimulateJump goal and wait for its result; None on timeout or refusal."""
+        with self._verdict_arrived:  # a verdict on an earlier run of this design is stale now
+            self._verdicts.pop(design.design_id, None)
         goal_future = self._action.send_goal_async(SimulateJump.Goal(design=design,
                                                                      settings=settings))
         if not wait_for(goal_future, 10.0):

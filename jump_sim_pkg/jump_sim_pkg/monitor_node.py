@@ -13,7 +13,7 @@ from rclpy.node import Node
 
 from jump_design_pkg.convert import design_msg_to_dict
 from jump_design_pkg.design_node import DESIGN_TOPIC
-from jump_design_pkg.qos import LATCHED_DESIGN, RELIABLE_EVENTS
+from jump_design_pkg.qos import KEPT_VERDICTS, LATCHED_DESIGN, RELIABLE_EVENTS
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpResult, JumpState, JumpVerdict
 
@@ -45,7 +45,7 @@ class MonitorNode(Node):
         # Runs whose result is in: a phase event of theirs that arrives after the result (the
         # two topics are not ordered) must not re-arm a deadline. A new run starts CROUCHED.
         self._finished: "collections.OrderedDict[str, None]" = collections.OrderedDict()
-        self._verdict_pub = self.create_publisher(JumpVerdict, VERDICT_TOPIC, RELIABLE_EVENTS)
+        self._verdict_pub = self.create_publisher(JumpVerdict, VERDICT_TOPIC, KEPT_VERDICTS)
         self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", RELIABLE_EVENTS)
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, LATCHED_DESIGN)
         self.create_subscription(JumpState, PHASE_TOPIC, self._on_phase, RELIABLE_EVENTS)
