@@ -185,3 +185,30 @@ def test_monitor_ignores_phase_events_that_arrive_after_the_result(start_stack, 
     deadline = time.monotonic() + 5.0
     while not stack_client.verdict("late-phase", timeout_sec=0.1).missing:
         assert time.monotonic() < deadline, "the new run's missing result was not reported"
+
+
+def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client):
+    import os
+    import pathlib
+    import signal
+    import subprocess
+
+    root = pathlib.Path(__file__).resolve().parents[1]
+    up = subprocess.Popen([str(root / "jumpctl"), "up"], stdout=subprocess.DEVNULL,
+                          stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        assert stack_client.stack_ready(READY), "jumpctl up did not bring the stack up"
+        children = subprocess.run(["pgrep", "-P", str(up.pid)], capture_output=True,
+                                  text=True).stdout.split()
+        assert len(children) == 3, children  # design, sim and monitor node processes
+        d = design(stack_client)
+        assert stack_client.simulate(d, SimSettings()).success
+        up.send_signal(signal.SIGINT)
+        assert up.wait(timeout=15.0) == 0
+        for pid in children:
+            with pytest.raises(ProcessLookupError):
+                os.kill(int(pid), 0)
+    finally:
+        if up.poll() is None:
+            os.killpg(up.pid, signal.SIGKILL)
+            up.wait()

@@ -5,9 +5,7 @@ from __future__ import annotations
 import dataclasses
 import uuid
 
-import rclpy
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from jump_msgs_defs.msg import Design as DesignMsg
@@ -15,6 +13,7 @@ from jump_msgs_defs.srv import ComputeDesign
 
 from jump_design_pkg import convert, model
 from jump_design_pkg.qos import LATCHED_DESIGN
+from jump_design_pkg.runtime import run_node
 
 DESIGN_SERVICE = "/jump/compute_design"
 DESIGN_TOPIC = "/jump/design"
@@ -83,15 +82,7 @@ class DesignNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = DesignNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(DesignNode, args)
 
 
 if __name__ == "__main__":

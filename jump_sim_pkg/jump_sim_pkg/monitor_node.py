@@ -5,15 +5,14 @@ from __future__ import annotations
 import collections
 import time
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from jump_design_pkg.convert import design_msg_to_dict
 from jump_design_pkg.design_node import DESIGN_TOPIC
 from jump_design_pkg.qos import KEPT_VERDICTS, LATCHED_DESIGN, RELIABLE_EVENTS
+from jump_design_pkg.runtime import run_node
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpResult, JumpState, JumpVerdict
 
@@ -129,15 +128,7 @@ class MonitorNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = MonitorNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(MonitorNode, args)
 
 
 if __name__ == "__main__":

@@ -11,13 +11,14 @@ from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from jump_design_pkg.design_node import DESIGN_TOPIC
 from jump_design_pkg.qos import LATCHED_DESIGN, RELIABLE_EVENTS, SENSOR_STATE
+from jump_design_pkg.runtime import run_node
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
@@ -206,19 +207,8 @@ class SimNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = SimNode()
-    executor = MultiThreadedExecutor(num_threads=4)
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.shutdown()
-        executor.shutdown(timeout_sec=1.0)
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(SimNode, args, make_executor=lambda: MultiThreadedExecutor(num_threads=4),
+             on_exit=lambda node: node.shutdown())
 
 
 if __name__ == "__main__":

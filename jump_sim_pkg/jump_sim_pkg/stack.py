@@ -94,7 +94,12 @@ def run_foreground(auto: bool, params: dict[str, dict]) -> int:
     print(f"jump stack up: {', '.join(stack.nodes)}"
           f"{' (auto: every design is simulated)' if auto else ''}; Ctrl-C stops it",
           flush=True)
-    signal.signal(signal.SIGTERM, lambda *_: (_ for _ in ()).throw(KeyboardInterrupt()))
+    def interrupt(*_) -> None:
+        raise KeyboardInterrupt()
+
+    # Explicitly, also where the shell started us with SIGINT ignored (a background job).
+    signal.signal(signal.SIGINT, interrupt)
+    signal.signal(signal.SIGTERM, interrupt)
     try:
         while True:
             dead = stack.dead()
