@@ -132,3 +132,32 @@ def test_jumpctl_design_json_and_refusal(start_stack):
     table = run_jumpctl("design", "--jump-rate", "0.92", "--leg-length", "1", "--set", "E=6.9e10")
     assert table.returncode == 0, table.stderr
     assert "N/m^2" in table.stdout and "6.9e+10" in table.stdout
+
+
+def test_parameters_are_validated_when_set_at_run_time(design_client):
+    from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+
+    from jump_design_pkg.client import wait_for
+
+    setter = design_client.node.create_client(SetParameters, "/design_node/set_parameters")
+    assert setter.wait_for_service(timeout_sec=10.0)
+
+    def set_param(name, value):
+        value_msg = (ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=value)
+                     if isinstance(value, float) else
+                     ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=value))
+        future = setter.call_async(SetParameters.Request(
+            parameters=[Parameter(name=name, value=value_msg)]))
+        assert wait_for(future, 10.0)
+        return future.result().results[0]
+
+    for name, value in [("e", -1.0), ("e", NAN), ("k_loa", INF), ("rho_fra", 0.0),
+                        ("n", "a string")]:
+        outcome = set_param(name, value)
+        assert not outcome.successful, (name, value)
+    response = design_client.design(request(jump_rate=0.92, leg_length=1.0, mass_rate=1.9))
+    assert response.design.constants.e == 6.9e11  # the refused values changed nothing
+    assert set_param("e", 6.9e10).successful
+    response = design_client.design(request(jump_rate=0.92, leg_length=1.0, mass_rate=1.9))
+    assert response.success and response.design.constants.e == 6.9e10

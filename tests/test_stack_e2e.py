@@ -93,6 +93,20 @@ def test_faults_are_results_and_the_node_takes_the_next_goal(start_stack, stack_
     assert ok.success
 
 
+def test_divergence_through_the_node_is_a_result(start_stack, stack_client):
+    start_stack(params={"sim_node": {"damping_ratio": 0.001}})
+    assert stack_client.stack_ready(READY)
+    d = design(stack_client, l=1.0)
+    result = stack_client.simulate(d, SimSettings(timestep=0.05))
+    assert result.result.status == JumpResult.STATUS_DIVERGED, result.message
+    assert "mjWARN" in result.message
+    verdict = stack_client.verdict(d.design_id)
+    assert verdict is not None and not verdict.passed and "diverged" in verdict.reason
+    again = stack_client.simulate(design(stack_client, l=1.0),
+                                  SimSettings(landing_mode=SimSettings.LANDING_NONE))
+    assert again.success, again.message
+
+
 def test_cancel_half_way(start_stack, stack_client):
     start_stack(params={"sim_node": {"real_time_factor": 1.0}})
     assert stack_client.stack_ready(READY)

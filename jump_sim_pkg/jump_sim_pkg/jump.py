@@ -185,8 +185,9 @@ class JumpSimulation:
             self.dt = config.timestep / self.scale.time
         else:
             ts = self.time_scales
-            self.dt = min(ts.stop / STEPS_PER_STOP_TIME, ts.stroke / STEPS_PER_STROKE,
-                          ts.fall / STEPS_PER_FALL_TIME)
+            # a damping ratio above 1 shortens the solref time constant (robot.solref_for)
+            self.dt = min(ts.stop / (STEPS_PER_STOP_TIME * max(1.0, config.damping_ratio)),
+                          ts.stroke / STEPS_PER_STROKE, ts.fall / STEPS_PER_FALL_TIME)
             if not self.dt >= MIN_TIMESTEP:
                 raise ValueError(
                     f"timestep: this robot's time scales (stroke {ts.stroke * self.scale.time:.3g}"

@@ -99,12 +99,13 @@ class TimeScales:
 def solref_for(effective_mass: float, stiffness: float, damping_ratio: float) -> list[float]:
     """MuJoCo solref (time constant, damping ratio) giving the force stiffness K on a mass.
 
-    MuJoCo's soft constraints are mass-normalised: a time constant tau gives an acceleration
-    stiffness 1/(dwidth tau)^2, i.e. a force stiffness m_eff/(dwidth tau)^2 on the effective
-    mass m_eff behind the constraint, and b = 2/(dwidth tau) is critical damping at ratio 1.
-    The impedance d scales the stiffness once more; tau absorbs it too.
+    MuJoCo's soft constraints are mass-normalised: solref (tau, zeta) gives the acceleration
+    stiffness k = 1/(d tau zeta)^2 and damping b = 2/(d tau) (d = the impedance), which act
+    on the effective mass m behind the constraint scaled once more by d: force stiffness
+    m d k = m / (d tau^2 zeta^2) and damping m d b, a damping ratio of zeta sqrt(d). So
+    tau = sqrt(m / (d K)) / zeta keeps the stiffness K whatever the damping ratio.
     """
-    tau = math.sqrt(CONSTRAINT_IMPEDANCE * effective_mass / stiffness) / CONSTRAINT_IMPEDANCE
+    tau = math.sqrt(effective_mass / (CONSTRAINT_IMPEDANCE * stiffness)) / damping_ratio
     return [tau, damping_ratio]
 
 

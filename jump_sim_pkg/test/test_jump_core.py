@@ -148,3 +148,24 @@ def test_tiny_robot_masses_are_far_from_mjminval():
     sim = JumpSimulation(robot_of(design))
     assert float(design.M) < 1e-5  # the real robot is tiny ...
     assert min(sim.m_body, sim.m_leg) > 1e3 * mujoco.mjMINVAL  # ... the scaled model is not
+
+
+@pytest.mark.parametrize("damping_ratio", [0.3, 1.0, 3.0])
+def test_mujoco_constraints_have_the_leg_stiffness_at_any_damping(damping_ratio):
+    # MuJoCo's own constraint rows (efc_KBIP: acceleration stiffness k and impedance d) times
+    # the mass behind each row give the force stiffness: it must be E*A/l for contact and stop.
+    design = designed(1.0)
+    sim = JumpSimulation(robot_of(design), SimConfig(damping_ratio=damping_ratio))
+    for _ in range(500):
+        mujoco.mj_step(sim.model, sim.data)
+    target = float(design.k_leg) / sim.scale.stiffness
+    reduced = sim.m_body * sim.m_leg / (sim.m_body + sim.m_leg)
+    kinds = set()
+    for row in range(sim.data.nefc):
+        k, _, d, _ = sim.data.efc_KBIP[row]
+        kind = sim.data.efc_type[row]
+        mass = reduced if kind == mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT else 1.0
+        assert_allclose(mass * d * k, target, rtol=1e-9)
+        kinds.add(int(kind))
+    assert kinds == {int(mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT),
+                     int(mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS)}
