@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import DesignConstants
@@ -32,8 +31,7 @@ UNITS: dict[str, str] = {
     "l_acc": "m", "d": "m", "m_b": "kg", "m_l": "kg", "m_fra": "kg", "m_act": "kg", "M": "kg",
     "F": "N", "P": "N", "P_buc": "N", "k_leg": "N/m", "v_acc": "m/s", "v_jum": "m/s",
     "h_max": "m", "t_acc": "s", "power_peak": "W", "energy": "J", "specific_power": "W/kg",
-    "k_loa": "-", "k_act": "-", "n": "-", "rho_fra": "kg/m^3", "E": "N/m^2",
-    "lacc_ratio": "-", "g": "m/s^2",
+    **{key: model.CONSTANT_UNITS[field] for field, key in CONSTANT_KEYS.items()},
 }
 
 
@@ -70,9 +68,3 @@ def design_msg_to_dict(msg: DesignMsg) -> dict:
     for field, key in CONSTANT_KEYS.items():
         out[key] = float(getattr(msg.constants, field))
     return out
-
-
-def design_msg_is_finite(msg: DesignMsg) -> bool:
-    """True when every number of the design message is finite."""
-    return all(math.isfinite(v) for k, v in design_msg_to_dict(msg).items()
-               if isinstance(v, float))

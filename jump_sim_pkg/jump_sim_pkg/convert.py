@@ -11,6 +11,7 @@ from jump_sim_pkg.jump import JumpOutcome, Landing, Sample
 from jump_sim_pkg.robot import RobotSpec
 
 LANDING_NAMES = {"none": Landing.NONE, "brake": Landing.BRAKE, "locked": Landing.LOCKED}
+LANDING_LABELS = {int(mode): name for name, mode in LANDING_NAMES.items()}
 
 # Fields of the Design message the robot is built from, and the RobotSpec field each fills.
 _ROBOT_FIELDS = {"leg_length": "leg_length", "stroke": "stroke", "leg_diameter": "leg_diameter",
@@ -89,8 +90,8 @@ def result_to_dict(result: JumpResult) -> dict:
     out = {key: getattr(result, key) for key in keys}
     s = result.settings
     out["settings"] = {"force_scale": s.force_scale, "timestep": s.timestep,
-                       "landing_mode": {v: k for k, v in LANDING_NAMES.items()}.get(
-                           s.landing_mode, str(s.landing_mode)),
+                       "landing_mode": LANDING_LABELS.get(s.landing_mode,
+                                                          str(s.landing_mode)),
                        "contact_stiffness": s.contact_stiffness,
                        "stop_stiffness": s.stop_stiffness,
                        "contact_damping_ratio": s.contact_damping_ratio,

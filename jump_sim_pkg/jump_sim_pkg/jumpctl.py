@@ -178,8 +178,9 @@ def jump_table(report: dict) -> str:
 def run_jump_call(client, args) -> tuple[int, dict]:
     """Design, simulate and judge one jump through a ready stack; (exit status, report)."""
     response = call_design(client, design_request(args))
-    landing = {"brake": SimSettings.LANDING_BRAKE, "locked": SimSettings.LANDING_LOCKED,
-               "none": SimSettings.LANDING_NONE, None: SimSettings.LANDING_DEFAULT}[args.landing]
+    from jump_sim_pkg.convert import LANDING_NAMES
+    landing = (SimSettings.LANDING_DEFAULT if args.landing is None
+               else int(LANDING_NAMES[args.landing]))
     settings = SimSettings(force_scale=args.force_scale or 0.0, landing_mode=landing)
     action_result = client.simulate(response.design, settings)
     if action_result is None:

@@ -14,7 +14,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
-from jump_sim_pkg.jump import JumpOutcome, Landing, SimConfig, run_jump  # noqa: E402
+from jump_sim_pkg.convert import LANDING_NAMES  # noqa: E402
+from jump_sim_pkg.jump import JumpOutcome, SimConfig, run_jump  # noqa: E402
 from jump_sim_pkg.robot import RobotSpec  # noqa: E402
 
 FRAME_WIDTH, FRAME_HEIGHT = 240, 400  # [px]
@@ -29,9 +30,8 @@ def robot_of_report(design: dict) -> RobotSpec:
 
 def config_of_report(sim: dict, sample_period: float) -> SimConfig:
     s = sim["settings"]
-    landing = {"none": Landing.NONE, "brake": Landing.BRAKE, "locked": Landing.LOCKED}[
-        s["landing_mode"]]
-    return SimConfig(force_scale=s["force_scale"], timestep=s["timestep"], landing=landing,
+    return SimConfig(force_scale=s["force_scale"], timestep=s["timestep"],
+                     landing=LANDING_NAMES[s["landing_mode"]],
                      damping_ratio=s["contact_damping_ratio"], sample_period=sample_period)
 
 
