@@ -16,7 +16,8 @@ from typing import Callable, Optional
 import mujoco
 import numpy as np
 
-from jump_sim_pkg.robot import RobotSpec, Scale, TimeScales, build_model, solref_for
+from jump_sim_pkg.robot import (RobotSpec, Scale, ScaledRobot, TimeScales, build_model,
+                                solref_for)
 
 
 class Phase(enum.IntEnum):
@@ -207,28 +208,34 @@ class JumpSimulation:
         self.m_body = float(m.body("body").mass[0])  # [scaled]
         self.m_leg = float(m.body("leg").mass[0])  # [scaled]
         self.l_acc = float(m.jnt_range[m.joint("stroke").id][1])  # [scaled]
+        self.leg_com = float(m.body("leg").ipos[2])  # leg CoM above the foot
         self.body_offset = float(m.body("body").pos[2])  # body CoM above the foot at stroke 0
-        self.force = config.force_scale * robot.force / self.scale.force  # [scaled]
+        self.force = ScaledRobot.of(robot, config.force_scale).force  # [scaled]
         self.contact_stiffness = robot.axial_stiffness  # [N/m], see robot.solref_for
         self.stop_stiffness = robot.axial_stiffness  # [N/m]
 
     # --- named readouts, scaled units -----------------------------------------------------
 
-    def leg_height(self) -> float:
-        return float(self.data.qpos[self._leg_q])
-
     def stroke(self) -> float:
         return float(self.data.qpos[self._stroke_q])
 
+    def _bodies(self) -> tuple[float, float, float, float, float, float]:
+        """Foot height, stroke and body height, and their velocities [scaled]."""
+        qpos, qvel = self.data.qpos, self.data.qvel
+        z_foot, q = float(qpos[self._leg_q]), float(qpos[self._stroke_q])
+        v_foot, v_q = float(qvel[self._leg_v]), float(qvel[self._stroke_v])
+        return z_foot, q, z_foot + self.body_offset + q, v_foot, v_q, v_foot + v_q
+
+    def _com_of(self, z_foot: float, z_body: float, v_foot: float,
+                v_body: float) -> tuple[float, float]:
+        total = self.m_leg + self.m_body
+        return ((self.m_leg * (z_foot + self.leg_com) + self.m_body * z_body) / total,
+                (self.m_leg * v_foot + self.m_body * v_body) / total)
+
     def com(self) -> tuple[float, float]:
         """Centre-of-mass height and velocity [scaled], from the joint state and body masses."""
-        qpos, qvel = self.data.qpos, self.data.qvel
-        z_leg = qpos[self._leg_q] + 0.5  # leg CoM at mid-column
-        z_body = qpos[self._leg_q] + self.body_offset + qpos[self._stroke_q]
-        v_leg, v_body = qvel[self._leg_v], qvel[self._leg_v] + qvel[self._stroke_v]
-        total = self.m_leg + self.m_body
-        return (float((self.m_leg * z_leg + self.m_body * z_body) / total),
-                float((self.m_leg * v_leg + self.m_body * v_body) / total))
+        z_foot, _, z_body, v_foot, _, v_body = self._bodies()
+        return self._com_of(z_foot, z_body, v_foot, v_body)
 
     def ground_force(self) -> float:
         """Normal force of the ground on the foot [scaled]: the constraint force on leg_z."""
@@ -246,13 +253,11 @@ class JumpSimulation:
     def sample(self, phase: Phase) -> Sample:
         """The current state in SI units."""
         s, d = self.scale, self.data
-        z_com, v_com = self.com()
-        z_leg, v_leg = float(d.qpos[self._leg_q]), float(d.qvel[self._leg_v])
-        q, v_q = float(d.qpos[self._stroke_q]), float(d.qvel[self._stroke_v])
+        z_leg, q, z_body, v_leg, v_q, v_body = self._bodies()
+        z_com, v_com = self._com_of(z_leg, z_body, v_leg, v_body)
         return Sample(
-            time=d.time * s.time, phase=phase,
-            body_height=(z_leg + self.body_offset + q) * s.length,
-            body_velocity=(v_leg + v_q) * s.velocity, leg_height=z_leg * s.length,
+            time=d.time * s.time, phase=phase, body_height=z_body * s.length,
+            body_velocity=v_body * s.velocity, leg_height=z_leg * s.length,
             leg_velocity=v_leg * s.velocity, stroke=q * s.length, stroke_velocity=v_q * s.velocity,
             com_height=z_com * s.length, com_velocity=v_com * s.velocity,
             ground_force=self.ground_force() * s.force, leg_force=self.leg_force() * s.force,

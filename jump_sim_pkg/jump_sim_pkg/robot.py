@@ -76,6 +76,32 @@ class Scale:
 
 
 @dataclasses.dataclass(frozen=True)
+class ScaledRobot:
+    """The robot's physical figures in scaled units (see Scale): what MuJoCo is given."""
+
+    body_mass: float  # m_b / M
+    leg_mass: float  # m_l / M
+    stroke: float  # l_acc / l
+    radius: float  # d / (2 l)
+    stiffness: float  # E A / l over M g / l
+    force: float  # force_scale F / (M g)
+
+    @classmethod
+    def of(cls, robot: RobotSpec, force_scale: float) -> "ScaledRobot":
+        scale = Scale.of(robot)
+        return cls(body_mass=robot.body_mass / scale.mass, leg_mass=robot.leg_mass / scale.mass,
+                   stroke=robot.stroke / scale.length,
+                   radius=0.5 * robot.leg_diameter / scale.length,
+                   stiffness=robot.axial_stiffness / scale.stiffness,
+                   force=force_scale * robot.force / scale.force)
+
+    @property
+    def reduced_mass(self) -> float:
+        """The mass behind the end stop: body and leg against each other."""
+        return self.body_mass * self.leg_mass / (self.body_mass + self.leg_mass)
+
+
+@dataclasses.dataclass(frozen=True)
 class TimeScales:
     """Time constants of one robot in scaled time units, from which the timestep is chosen."""
 
@@ -86,14 +112,11 @@ class TimeScales:
 
     @classmethod
     def of(cls, robot: RobotSpec, force_scale: float) -> "TimeScales":
-        scale = Scale.of(robot)
-        m_b = robot.body_mass / scale.mass
-        m_l = robot.leg_mass / scale.mass
-        k = robot.axial_stiffness / scale.stiffness
-        net = force_scale * robot.force / scale.force - m_b  # net force on the body, weight = m_b
-        stroke = math.sqrt(2.0 * (robot.stroke / scale.length) * m_b / net) if net > 0 else 1.0
-        return cls(stop=math.sqrt(m_b * m_l / (m_b + m_l) / k), contact=math.sqrt(1.0 / k),
-                   stroke=stroke, fall=1.0)
+        r = ScaledRobot.of(robot, force_scale)
+        net = r.force - r.body_mass  # net force on the body; its weight is m_b in these units
+        stroke = math.sqrt(2.0 * r.stroke * r.body_mass / net) if net > 0 else 1.0
+        return cls(stop=math.sqrt(r.reduced_mass / r.stiffness),
+                   contact=math.sqrt(1.0 / r.stiffness), stroke=stroke, fall=1.0)
 
 
 def solref_for(effective_mass: float, stiffness: float, damping_ratio: float) -> list[float]:
@@ -113,16 +136,11 @@ def build_model(robot: RobotSpec, force_scale: float, timestep: float,
                 damping_ratio: float = 1.0) -> mujoco.MjModel:
     """Compile the robot's MuJoCo model in scaled units with the given timestep [scaled]."""
     robot.check()
-    scale = Scale.of(robot)
-    m_b = robot.body_mass / scale.mass
-    m_l = robot.leg_mass / scale.mass
-    l_acc = robot.stroke / scale.length
-    radius = 0.5 * robot.leg_diameter / scale.length
-    k = robot.axial_stiffness / scale.stiffness
-    force = force_scale * robot.force / scale.force
+    r = ScaledRobot.of(robot, force_scale)
+    m_b, m_l, l_acc, radius, force = r.body_mass, r.leg_mass, r.stroke, r.radius, r.force
     impedance = [CONSTRAINT_IMPEDANCE, CONSTRAINT_IMPEDANCE, 0.001, 0.5, 2.0]
-    contact_solref = solref_for(1.0, k, damping_ratio)  # the crouched robot rests on it
-    stop_solref = solref_for(m_b * m_l / (m_b + m_l), k, damping_ratio)
+    contact_solref = solref_for(1.0, r.stiffness, damping_ratio)  # the crouched robot rests on it
+    stop_solref = solref_for(r.reduced_mass, r.stiffness, damping_ratio)
 
     spec = mujoco.MjSpec()
     spec.modelname = "two_mass_jumper"
