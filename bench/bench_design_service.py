@@ -1,6 +1,14 @@
-"""Design service round trip from another process: median, p99, sustained calls/s."""
+"""Design service round trip from another process: median, p99, sustained calls/s.
 
+In the same run, as baselines: the same client against a server that answers ComputeDesign
+with an empty response (floor_server.py: what rclpy and DDS cost for this type with no work
+done), and the design node called through a client that spins in a background thread (the
+StackClient's way).
+"""
+
+import signal
 import subprocess
+import sys
 import time
 
 from common import summary
@@ -9,34 +17,52 @@ from jump_design_pkg.client import DesignClient
 from jump_msgs_defs.srv import ComputeDesign
 from jump_sim_pkg.stack import Stack
 
+from floor_server import FLOOR_SERVICE
+
 CALLS = 3000
 WARMUP = 200
 
 
+def measure(client: DesignClient, request: ComputeDesign.Request, calls: int = CALLS,
+            expect_success: bool = True) -> tuple[list[float], float]:
+    """Round-trip times [s] of `calls` sequential calls, and the calls per second sustained."""
+    for _ in range(WARMUP):
+        assert client.design(request) is not None
+    times = []
+    start = time.perf_counter()
+    for _ in range(calls):
+        t0 = time.perf_counter()
+        response = client.design(request)
+        times.append(time.perf_counter() - t0)
+        assert response is not None and response.success == expect_success, response
+    return times, calls / (time.perf_counter() - start)
+
+
 def main() -> None:
-    with Stack(nodes=("design_node",), log_file=subprocess.DEVNULL):
-        with DesignClient("bench_design") as client:
-            assert client.wait_for_service(20.0)
-            request = ComputeDesign.Request(jump_rate=0.92, leg_length=1.0, mass_rate=1.9)
-            for _ in range(WARMUP):
-                assert client.design(request).success
-            times = []
-            start = time.perf_counter()
-            for _ in range(CALLS):
-                t0 = time.perf_counter()
-                response = client.design(request)
-                times.append(time.perf_counter() - t0)
-                assert response.success
-            elapsed = time.perf_counter() - start
-            print(f"design service round trip (given m^): {summary(times)}; "
-                  f"{CALLS / elapsed:.0f} calls/s sustained")
-            request = ComputeDesign.Request(jump_rate=0.92, leg_length=1.0)
-            times = []
-            for _ in range(1000):
-                t0 = time.perf_counter()
-                assert client.design(request).success
-                times.append(time.perf_counter() - t0)
-            print(f"design service round trip (optimal m^, cached): {summary(times)}")
+    given = ComputeDesign.Request(jump_rate=0.92, leg_length=1.0, mass_rate=1.9)
+    optimal = ComputeDesign.Request(jump_rate=0.92, leg_length=1.0)
+    floor = subprocess.Popen([sys.executable, "floor_server.py"], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL)
+    try:
+        with Stack(nodes=("design_node",), log_file=subprocess.DEVNULL):
+            with DesignClient("bench_design") as client, \
+                    DesignClient("bench_floor", service=FLOOR_SERVICE) as floor_client:
+                assert client.wait_for_service(20.0) and floor_client.wait_for_service(20.0)
+                times, rate = measure(client, given)
+                print(f"design node, given m^:            {summary(times)}; {rate:.0f} calls/s")
+                times, rate = measure(client, optimal, 1000)
+                print(f"design node, optimal m^ (cached): {summary(times)}; {rate:.0f} calls/s")
+                floor_times, rate = measure(floor_client, given, expect_success=False)
+                print(f"floor (empty response):           {summary(floor_times)}; "
+                      f"{rate:.0f} calls/s")
+            with DesignClient("bench_thread", background=True) as client:
+                assert client.wait_for_service(20.0)
+                thread_times, rate = measure(client, given)
+                print(f"design node, background-thread client: {summary(thread_times)}; "
+                      f"{rate:.0f} calls/s")
+    finally:
+        floor.send_signal(signal.SIGINT)
+        floor.wait(timeout=5.0)
 
 
 if __name__ == "__main__":

@@ -2,11 +2,11 @@
 
 import json
 import math
-import threading
 
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from rclpy.task import Future
 
 from jump_design_pkg.client import DesignClient
 from jump_design_pkg.design_node import DESIGN_TOPIC
@@ -102,16 +102,11 @@ def test_bad_input_is_refused_and_the_node_keeps_serving(design_client, fields, 
 def test_late_subscriber_gets_the_last_design(design_client):
     response = design_client.design(request(jump_rate=1.5, leg_length=0.2, mass_rate=1.0))
     assert response.success
-    got = threading.Event()
-    heard = []
-
-    def on_design(msg):
-        heard.append(msg)
-        got.set()
-
-    design_client.node.create_subscription(Design, DESIGN_TOPIC, on_design, LATCHED_DESIGN)
-    assert got.wait(10.0), "no design arrived on the transient-local topic"
-    assert heard[-1].design_id == response.design.design_id
+    heard = Future()  # the client spins only while it waits: wait() serves the subscription
+    design_client.node.create_subscription(Design, DESIGN_TOPIC, heard.set_result,
+                                           LATCHED_DESIGN)
+    assert design_client.wait(heard, 10.0), "no design arrived on the transient-local topic"
+    assert heard.result().design_id == response.design.design_id
 
 
 def test_jumpctl_design_json_and_refusal(start_stack):
@@ -138,7 +133,6 @@ def test_parameters_are_validated_when_set_at_run_time(design_client):
     from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
     from rcl_interfaces.srv import SetParameters
 
-    from jump_design_pkg.client import wait_for
 
     setter = design_client.node.create_client(SetParameters, "/design_node/set_parameters")
     assert setter.wait_for_service(timeout_sec=10.0)
@@ -149,7 +143,7 @@ def test_parameters_are_validated_when_set_at_run_time(design_client):
                      ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=value))
         future = setter.call_async(SetParameters.Request(
             parameters=[Parameter(name=name, value=value_msg)]))
-        assert wait_for(future, 10.0)
+        assert design_client.wait(future, 10.0)
         return future.result().results[0]
 
     for name, value in [("e", -1.0), ("e", NAN), ("k_loa", INF), ("rho_fra", 0.0),

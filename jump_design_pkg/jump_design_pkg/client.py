@@ -1,7 +1,11 @@
-"""Client side of the stack for scripts: a private rclpy context spun in a background thread.
+"""Client side of the stack for scripts: a node in a private rclpy context.
 
-Callers block on futures from their own thread while the executor thread does the ROS work, so
-no callback ever spins and nothing waits on `spin_until_future_complete` (see style.md).
+Two ways to wait, never a callback that spins (see style.md):
+- `background=True`: a SingleThreadedExecutor spins in its own thread and callers block on
+  futures from theirs. For clients with subscriptions that must be served at any time.
+- `background=False`: no thread; the caller's thread spins an EventsExecutor until its own
+  future is done. For request/response clients: one thread handoff fewer per call (the
+  design service round trip drops from about 0.7 to about 0.45 ms here, see bench/).
 """
 
 from __future__ import annotations
@@ -12,6 +16,7 @@ from typing import Optional
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.task import Future
 
@@ -28,16 +33,23 @@ def wait_for(future: Future, timeout_sec: float) -> bool:
 
 
 class RosClient:
-    """A node in its own context with an executor thread; close() destroys everything it made."""
+    """A node in its own context; close() destroys everything it made."""
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, background: bool = True) -> None:
         self.context = Context()
         rclpy.init(context=self.context)
         self.node = Node(name, context=self.context)
-        self._executor = SingleThreadedExecutor(context=self.context)
-        self._executor.add_node(self.node)
-        self._thread = threading.Thread(target=self._spin, name=f"{name}-executor", daemon=True)
-        self._thread.start()
+        self._thread: Optional[threading.Thread] = None
+        self._spin_lock = threading.Lock()  # one caller's thread spins the executor at a time
+        if background:
+            self._executor = SingleThreadedExecutor(context=self.context)
+            self._executor.add_node(self.node)
+            self._thread = threading.Thread(target=self._spin, name=f"{name}-executor",
+                                            daemon=True)
+            self._thread.start()
+        else:
+            self._executor = EventsExecutor(context=self.context)
+            self._executor.add_node(self.node)
 
     def _spin(self) -> None:
         try:
@@ -46,10 +58,19 @@ class RosClient:
             if self.context.ok():
                 raise
 
+    def wait(self, future: Future, timeout_sec: float) -> bool:
+        """Block until the future is done or timeout_sec passed; True if done."""
+        if self._thread is not None:
+            return wait_for(future, timeout_sec)
+        with self._spin_lock:
+            self._executor.spin_until_future_complete(future, timeout_sec=timeout_sec)
+        return future.done()
+
     def close(self) -> None:
-        """Stop the executor thread, destroy the node and shut the context down."""
+        """Stop the executor (and its thread), destroy the node and shut the context down."""
         self.context.try_shutdown()
-        self._thread.join(timeout=2.0)
+        if self._thread is not None:
+            self._thread.join(timeout=2.0)
         self._executor.shutdown(timeout_sec=0.5)
         self.node.destroy_node()
 
@@ -65,11 +86,16 @@ class RosClient:
 
 
 class DesignClient(RosClient):
-    """Calls the design service: `design(request)` returns the response or None on timeout."""
+    """Calls the design service: `design(request)` returns the response or None on timeout.
 
-    def __init__(self, name: str = "design_client") -> None:
-        super().__init__(name)
-        self._client = self.node.create_client(ComputeDesign, DESIGN_SERVICE)
+    By default the calling thread spins during a call (background=False): fastest, and safe
+    from several threads (calls take turns).
+    """
+
+    def __init__(self, name: str = "design_client", background: bool = False,
+                 service: str = DESIGN_SERVICE) -> None:
+        super().__init__(name, background)
+        self._client = self.node.create_client(ComputeDesign, service)
 
     def wait_for_service(self, timeout_sec: float) -> bool:
         """True once a design service answers discovery within timeout_sec."""
@@ -79,7 +105,7 @@ class DesignClient(RosClient):
                timeout_sec: float = 5.0) -> Optional[ComputeDesign.Response]:
         """One service round trip; None when no answer came within timeout_sec."""
         future = self._client.call_async(request)
-        if not wait_for(future, timeout_sec):
+        if not self.wait(future, timeout_sec):
             self._client.remove_pending_request(future)
             return None
         return future.result()

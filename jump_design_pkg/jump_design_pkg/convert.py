@@ -35,11 +35,6 @@ UNITS: dict[str, str] = {
 }
 
 
-def constants_to_msg(c: model.Constants) -> DesignConstants:
-    """Fill a DesignConstants message from model constants."""
-    return DesignConstants(**{field: float(getattr(c, field)) for field in CONSTANT_KEYS})
-
-
 def constants_from_msg(msg: DesignConstants, defaults: model.Constants) -> model.Constants:
     """Model constants from a request message: a 0 field takes the default's value."""
     values = {}
@@ -49,11 +44,14 @@ def constants_from_msg(msg: DesignConstants, defaults: model.Constants) -> model
     return model.Constants(**values)
 
 
-def design_to_msg(design: model.Design, objective: int, design_id: str) -> DesignMsg:
-    """Fill a Design message from a scalar model design."""
-    msg = DesignMsg(design_id=design_id, mass_rate_optimal=objective != 0,
-                    mass_rate_objective=objective,
-                    constants=constants_to_msg(design.constants))
+def fill_design_msg(msg: DesignMsg, design: model.Design, objective: int,
+                    design_id: str) -> DesignMsg:
+    """Fill a Design message (a response's own, say) from a scalar model design; returns msg."""
+    msg.design_id = design_id
+    msg.mass_rate_optimal = objective != 0
+    msg.mass_rate_objective = objective
+    for field in CONSTANT_KEYS:
+        setattr(msg.constants, field, float(getattr(design.constants, field)))
     for field, attr in DESIGN_FIELDS.items():
         setattr(msg, field, float(getattr(design, attr)))
     return msg

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import uuid
 
@@ -35,7 +36,14 @@ class DesignNode(Node):
                 description=model.CONSTANT_DESCRIPTIONS[name],
                 floating_point_range=[FloatingPointRange(from_value=low, to_value=high)]))
         self.add_on_set_parameters_callback(self._check_parameters)
+        self._constants = self._read_constants()
+        self.add_post_set_parameters_callback(self._on_parameters_set)
         self._publisher = self.create_publisher(DesignMsg, DESIGN_TOPIC, LATCHED_DESIGN)
+        # Designs answered but not yet published. The service callback only queues them and
+        # triggers this guard, so the response goes out first; the same executor publishes
+        # them right after (one thread, so the deque needs no lock beyond its own atomicity).
+        self._unpublished: collections.deque[DesignMsg] = collections.deque()
+        self._publish_guard = self.create_guard_condition(self._publish_designs)
         self._service = self.create_service(ComputeDesign, DESIGN_SERVICE, self._on_request)
         self.get_logger().info(f"serving {DESIGN_SERVICE}, publishing {DESIGN_TOPIC}")
 
@@ -47,10 +55,21 @@ class DesignNode(Node):
                     f"{param.name}: must be a floating-point number [{model.CONSTANT_UNITS[param.name]}]"))
         return SetParametersResult(successful=True)
 
-    def constants(self) -> model.Constants:
-        """The design constants currently set as parameters."""
+    def _read_constants(self) -> model.Constants:
         return model.Constants(**{f.name: self.get_parameter(f.name).value
                                   for f in dataclasses.fields(model.Constants)})
+
+    def _on_parameters_set(self, params) -> None:
+        if any(param.name in model.CONSTANT_RANGES for param in params):
+            self._constants = self._read_constants()
+
+    def constants(self) -> model.Constants:
+        """The design constants currently set as parameters."""
+        return self._constants
+
+    def _publish_designs(self) -> None:
+        while self._unpublished:
+            self._publisher.publish(self._unpublished.popleft())
 
     def _on_request(self, request: ComputeDesign.Request,
                     response: ComputeDesign.Response) -> ComputeDesign.Response:
@@ -70,14 +89,14 @@ class DesignNode(Node):
             response.message = f"internal error: {type(error).__name__}: {error}"
             self.get_logger().error(response.message)
             return response
-        msg = convert.design_to_msg(design, objective, new_design_id())
+        msg = convert.fill_design_msg(response.design, design, objective, new_design_id())
         msg.stamp = self.get_clock().now().to_msg()
-        response.design = msg
         response.success = True
         response.message = (f"designed: l = {msg.leg_length:g} m, J = {msg.jump_rate:.6g}, "
                             f"m_hat = {msg.mass_rate:.6g}, M = {msg.total_mass:.6g} kg, "
                             f"F = {msg.force:.6g} N, F_hat = {msg.force_mass_rate:.6g}")
-        self._publisher.publish(msg)
+        self._unpublished.append(msg)
+        self._publish_guard.trigger()
         return response
 
 

@@ -1,7 +1,9 @@
 """The two-mass jumping robot design model: paper eqs. (4)-(23), pure numpy, no ROS.
 
 Every public function takes scalars or numpy arrays (broadcast together) and returns numpy
-values, so a sweep over millions of designs is one call. The equations follow
+arrays, so a sweep over millions of designs is one call; for Python-float input it returns
+floats, computed with `math` (numpy's scalar arithmetic is several times slower, and the
+service answers one design at a time). The equations follow
 ``shared/model/two-mass-model.md`` (the paper's typos fixed); equation numbers are the paper's.
 Units are SI throughout.
 """
@@ -76,6 +78,13 @@ def _as_float(x: ArrayLike):
     return np.asarray(x, dtype=float)
 
 
+def _sqrt(x):
+    """Square root of a float with math (NaN below 0, as numpy gives), of an array with numpy."""
+    if isinstance(x, float):
+        return math.sqrt(x) if x >= 0.0 else math.nan
+    return np.sqrt(x)
+
+
 class DesignError(ValueError):
     """A design request that the model cannot answer; names the field and the reason."""
 
@@ -90,19 +99,19 @@ class DesignError(ValueError):
 def actuator_mass_ratio(m_hat: ArrayLike, k_act: ArrayLike) -> np.ndarray:
     """Eq. (17): rho_act = m_act/m_fra = sqrt(k_act / (m_hat (m_hat+1))) - 1 [-]."""
     m_hat = _as_float(m_hat)
-    return np.sqrt(k_act / (m_hat * (m_hat + 1.0))) - 1.0
+    return _sqrt(k_act / (m_hat * (m_hat + 1.0))) - 1.0
 
 
 def max_mass_rate(k_act: ArrayLike) -> np.ndarray:
     """The m_hat at which rho_act reaches 0, root of m_hat (m_hat+1) = k_act [-]."""
-    return 0.5 * (np.sqrt(1.0 + 4.0 * _as_float(k_act)) - 1.0)
+    return 0.5 * (_sqrt(1.0 + 4.0 * _as_float(k_act)) - 1.0)
 
 
 def leg_diameter(m_hat: ArrayLike, l: ArrayLike, c: Constants = Constants()) -> np.ndarray:
     """Eq. (13): leg diameter at which Euler buckling load equals the design load [m]."""
     m_hat = _as_float(m_hat)
     rho_act = actuator_mass_ratio(m_hat, c.k_act)
-    return np.sqrt(64.0 * m_hat * c.k_loa * c.rho_fra * c.g * (rho_act + 1.0)
+    return _sqrt(64.0 * m_hat * c.k_loa * c.rho_fra * c.g * (rho_act + 1.0)
                    * _as_float(l) ** 3 / (c.n * math.pi ** 2 * c.e))
 
 
@@ -174,6 +183,8 @@ def stroke_velocity(force: ArrayLike, m_hat: ArrayLike, m_total: ArrayLike, l_ac
     m_total = _as_float(m_total)
     net = 2.0 * _as_float(l_acc) * (_as_float(force) * (m_hat + 1.0)
                                                    - m_hat * m_total * g) / (m_hat * m_total)
+    if isinstance(net, float):
+        return _sqrt(net) if net > 0.0 else math.nan
     with np.errstate(invalid="ignore"):
         return np.sqrt(np.where(net > 0.0, net, np.nan))
 
@@ -260,8 +271,12 @@ class Design:
 
     def scalar(self) -> dict[str, float]:
         """The design as a flat dict of Python floats (for a single design)."""
-        return {f.name: float(getattr(self, f.name)) for f in dataclasses.fields(self)
-                if f.name != "constants"}
+        return {name: float(getattr(self, name)) for name in DESIGN_QUANTITIES}
+
+
+# The numeric fields of Design, in order (everything but the constants).
+DESIGN_QUANTITIES: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(Design)
+                                           if f.name != "constants")
 
 
 def design_from_force(force: ArrayLike, m_hat: ArrayLike, l: ArrayLike,

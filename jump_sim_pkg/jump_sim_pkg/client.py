@@ -8,7 +8,7 @@ from typing import Optional
 
 from rclpy.action import ActionClient
 
-from jump_design_pkg.client import DesignClient, wait_for
+from jump_design_pkg.client import DesignClient
 from jump_design_pkg.qos import KEPT_VERDICTS
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import Design as DesignMsg
@@ -22,7 +22,7 @@ class StackClient(DesignClient):
     """Design service, SimulateJump action and the verdict topic, in one client node."""
 
     def __init__(self, name: str = "jump_client") -> None:
-        super().__init__(name)
+        super().__init__(name, background=True)  # verdicts arrive while nobody waits
         self._action = ActionClient(self.node, SimulateJump, ACTION_NAME)
         self._verdicts: dict[str, JumpVerdict] = {}
         self._verdict_arrived = threading.Condition()
@@ -62,13 +62,13 @@ class StackClient(DesignClient):
             self._verdicts.pop(design.design_id, None)
         goal_future = self._action.send_goal_async(SimulateJump.Goal(design=design,
                                                                      settings=settings))
-        if not wait_for(goal_future, 10.0):
+        if not self.wait(goal_future, 10.0):
             return None
         handle = goal_future.result()
         if not handle.accepted:
             return None
         result_future = handle.get_result_async()
-        if not wait_for(result_future, timeout_sec):
+        if not self.wait(result_future, timeout_sec):
             handle.cancel_goal_async()
             return None
         return result_future.result().result
