@@ -13,7 +13,7 @@ from jump_design_pkg import model
 from jump_msgs_defs.msg import SimSettings
 from jump_msgs_defs.srv import ComputeDesign
 from jump_sim_pkg.client import StackClient
-from jump_sim_pkg.jump import JumpSimulation, Landing, SimConfig, run_jump
+from jump_sim_pkg.jump import JumpOutcome, JumpSimulation, SimConfig, run_jump
 from jump_sim_pkg.robot import RobotSpec
 from jump_sim_pkg.stack import Stack
 
@@ -27,25 +27,37 @@ def robot() -> RobotSpec:
                      float(d.k_leg), d.constants.g)
 
 
-def bare_loop(steps: int) -> float:
-    sim = JumpSimulation(robot())
+def bare_loop(run: JumpOutcome) -> float:
+    """The same model stepped as often, with the same integrators and timesteps, as the run was:
+    Euler steps then RK4 flight steps, in a Python loop, no measuring and no ROS. The robot just
+    stands (actuator off): a step costs the same with or without its contact."""
+    sim = JumpSimulation(robot(), SimConfig(flight_timestep=run.flight_timestep))
     m, d = sim.model, sim.data
     t0 = time.perf_counter()
-    for _ in range(steps):
+    for _ in range(run.steps - run.flight_steps):
+        mujoco.mj_step(m, d)
+    sim.use_flight_steps(True)
+    for _ in range(run.flight_steps):
         mujoco.mj_step(m, d)
     return time.perf_counter() - t0
 
 
 def main() -> None:
-    core = run_jump(robot(), SimConfig(sample_period=0.0))
-    steps = core.steps
-    sim_time = steps * core.timestep
-    bare = min(bare_loop(steps) for _ in range(REPEAT))
-    core_wall = min(run_jump(robot(), SimConfig(sample_period=0.0)).wall_time
-                    for _ in range(REPEAT))
-    print(f"one jump at l = 1 m: {steps} steps of {core.timestep:.3g} s, {sim_time:.3f} s sim time")
-    print(f"bare Python loop of mj_step:          {bare * 1e3:7.1f} ms")
-    print(f"pure core run_jump (no ROS):          {core_wall * 1e3:7.1f} ms  ratio {core_wall / bare:.2f}")
+    core = run_jump(robot(), SimConfig())  # samples at 1 kHz, as the node does, with no ROS
+    bare = min(bare_loop(core) for _ in range(REPEAT))
+    core_wall = min(run_jump(robot(), SimConfig()).wall_time for _ in range(REPEAT))
+    quiet_wall = min(run_jump(robot(), SimConfig(sample_period=0.0)).wall_time
+                     for _ in range(REPEAT))
+    sim_time = core.sim_time
+    print(f"one jump at l = 1 m: {sim_time:.3f} s sim time in {core.steps} steps: "
+          f"{core.steps - core.flight_steps} Euler of {core.timestep:.3g} s, "
+          f"{core.flight_steps} RK4 of {core.flight_timestep:.3g} s")
+    print(f"bare Python loop of mj_step:          {bare * 1e3:7.1f} ms  "
+          f"({sim_time / bare:.0f}x faster than real time)")
+    print(f"pure core run_jump, no samples:       {quiet_wall * 1e3:7.1f} ms  ratio "
+          f"{quiet_wall / bare:.2f}")
+    print(f"pure core run_jump, samples at 1 kHz: {core_wall * 1e3:7.1f} ms  ratio "
+          f"{core_wall / bare:.2f}")
     with Stack(log_file=subprocess.DEVNULL):
         with StackClient("bench_sim") as client:
             assert client.stack_ready(30.0)

@@ -32,5 +32,7 @@ float64 t_touchdown          # foot back on the ground [s]; 0 without landing
 float64 t_settled            # at rest again [s]; 0 without landing
 
 uint32 steps                 # MuJoCo steps taken
+uint32 flight_steps          # of which RK4 steps in free flight
+float64 sim_time             # sim time the run covered [s]
 float64 wall_time            # wall-clock time of the run [s]
 string mujoco_version

@@ -60,6 +60,7 @@ def result_msg(outcome: JumpOutcome, design: DesignMsg) -> JumpResult:
         return p_buc / load if load > 0.0 and math.isfinite(p_buc) else 0.0
 
     settings = SimSettings(force_scale=outcome.force_scale, timestep=outcome.timestep,
+                           flight_timestep=outcome.flight_timestep,
                            landing_mode=int(outcome.landing),
                            contact_stiffness=outcome.contact_stiffness,
                            stop_stiffness=outcome.stop_stiffness,
@@ -77,7 +78,8 @@ def result_msg(outcome: JumpOutcome, design: DesignMsg) -> JumpResult:
         leg_load_margin_landing=margin(outcome.peak_leg_load_landing),
         t_stroke_start=outcome.t_stroke_start, t_catch=outcome.t_catch,
         t_liftoff=outcome.t_liftoff, t_apex=outcome.t_apex, t_touchdown=outcome.t_touchdown,
-        t_settled=outcome.t_settled, steps=outcome.steps, wall_time=outcome.wall_time,
+        t_settled=outcome.t_settled, steps=outcome.steps, flight_steps=outcome.flight_steps,
+        sim_time=outcome.sim_time, wall_time=outcome.wall_time,
         mujoco_version=outcome.mujoco_version)
 
 
@@ -86,10 +88,12 @@ def result_to_dict(result: JumpResult) -> dict:
     keys = ["status", "message", "h_max", "jump_rate", "v_liftoff", "v_stroke_end", "e_los",
             "peak_leg_load_stroke", "peak_leg_load_landing", "leg_load_margin_stroke",
             "leg_load_margin_landing", "t_stroke_start", "t_catch", "t_liftoff", "t_apex",
-            "t_touchdown", "t_settled", "steps", "wall_time", "mujoco_version"]
+            "t_touchdown", "t_settled", "steps", "flight_steps", "sim_time", "wall_time",
+            "mujoco_version"]
     out = {key: getattr(result, key) for key in keys}
     s = result.settings
     out["settings"] = {"force_scale": s.force_scale, "timestep": s.timestep,
+                       "flight_timestep": s.flight_timestep,
                        "landing_mode": LANDING_LABELS.get(s.landing_mode,
                                                           str(s.landing_mode)),
                        "contact_stiffness": s.contact_stiffness,

@@ -60,6 +60,8 @@ SETTLE_CONTACT_TIMES = 60.0  # [-]
 SETTLED_SPEED_FRACTION = 1e-4  # [-]
 # ... for this long, in ground-contact time constants.
 SETTLED_CONTACT_TIMES = 50.0  # [-]
+# The foot is brought this far below the ground by the step that ends at touchdown [l].
+TOUCHDOWN_DEPTH = 1e-12  # [-]
 # Braking gain after touchdown, in units of (force / lift-off speed): saturates at F nearly
 # all the way down, then damps the last of the relative motion.
 BRAKE_GAIN = 50.0  # [-]
@@ -67,8 +69,14 @@ BRAKE_GAIN = 50.0  # [-]
 # robot whose time scales need more is refused rather than left to run for hours.
 MIN_TIMESTEP = 1e-8  # [sqrt(l/g)]
 MAX_STEPS = 5_000_000  # [-]
-# Flight is stepped in chunks of this many steps, replayed one by one around the apex.
-FLIGHT_CHUNK = 64  # [steps]
+# Free flight is stepped with RK4 at a coarse timestep: only gravity acts on the centre of
+# mass there, so its path is a parabola that RK4 follows exactly at any step (Euler's would
+# be off by g dt / v in h_max); the stop's internal motion is all the coarse step blurs (MuJoCo
+# raises its time constant to 2 dt). Steps per sqrt(l/g), capped at one per state sample:
+FLIGHT_STEPS_PER_FALL_TIME = 200.0  # [-]
+# Fine Euler steps after lift-off and before touchdown, in end-stop time constants: the catch
+# rings out before the step coarsens, and the stiff stop settles again before the foot lands.
+FLIGHT_FINE_STOP_TIMES = 40.0  # [-]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -77,6 +85,7 @@ class SimConfig:
 
     force_scale: float = 1.0  # actuator delivers force_scale * F [-]
     timestep: float = 0.0  # [s]; 0 = the policy above
+    flight_timestep: float = 0.0  # RK4 step in free flight [s]; 0 = the policy above
     landing: Landing = Landing.BRAKE
     max_sim_time: float = 0.0  # [s]; 0 = policy (generous multiple of the robot's time scales)
     sample_period: float = 1e-3  # sim time between state samples [s]; 0 = phase changes only
@@ -88,6 +97,7 @@ class SimConfig:
         checks = {
             "force_scale": (self.force_scale, 0.0, 1e3, True),
             "timestep": (self.timestep, 0.0, 1.0, False),
+            "flight_timestep": (self.flight_timestep, 0.0, 1.0, False),
             "max_sim_time": (self.max_sim_time, 0.0, 1e5, False),
             "sample_period": (self.sample_period, 0.0, 1e3, False),
             "real_time_factor": (self.real_time_factor, 0.0, 1e3, False),
@@ -140,9 +150,12 @@ class JumpOutcome:
     t_apex: float = 0.0
     t_touchdown: float = 0.0
     t_settled: float = 0.0
-    steps: int = 0
+    steps: int = 0  # all MuJoCo steps
+    flight_steps: int = 0  # of which RK4 steps in free flight
+    sim_time: float = 0.0  # sim time the run covered [s]
     wall_time: float = 0.0  # [s]
-    timestep: float = 0.0  # [s]
+    timestep: float = 0.0  # Euler step on the ground and at impacts [s]
+    flight_timestep: float = 0.0  # RK4 step in free flight [s]
     contact_stiffness: float = 0.0  # [N/m]
     stop_stiffness: float = 0.0  # [N/m]
     damping_ratio: float = 0.0  # [-]
@@ -194,6 +207,13 @@ class JumpSimulation:
                     f"timestep: this robot's time scales (stroke {ts.stroke * self.scale.time:.3g}"
                     f" s, end stop {ts.stop * self.scale.time:.3g} s) need a timestep below "
                     f"{MIN_TIMESTEP * self.scale.time:.3g} s; check the design's force and masses")
+        if config.flight_timestep > 0.0:
+            self.flight_dt = config.flight_timestep / self.scale.time
+        else:
+            self.flight_dt = self.time_scales.fall / FLIGHT_STEPS_PER_FALL_TIME
+            if config.sample_period > 0.0:
+                self.flight_dt = min(self.flight_dt, config.sample_period / self.scale.time)
+        self.flight_dt = max(self.flight_dt, self.dt)
         self.model = build_model(robot, config.force_scale, self.dt, config.damping_ratio)
         self.data = mujoco.MjData(self.model)
         m = self.model
@@ -270,6 +290,19 @@ class JumpSimulation:
         self.model.geom_solref[self._foot] = solref
         self.model.geom_solref[self._ground] = solref
 
+    def use_flight_steps(self, flight: bool) -> None:
+        """RK4 at the flight timestep (free flight), or Euler at the fine one (everything else)."""
+        opt = self.model.opt
+        if flight:
+            opt.integrator, opt.timestep = mujoco.mjtIntegrator.mjINT_RK4, self.flight_dt
+        else:
+            opt.integrator, opt.timestep = mujoco.mjtIntegrator.mjINT_EULER, self.dt
+
+    def time_to_touchdown(self) -> float:
+        """Scaled time until the foot reaches the ground on its present ballistic path."""
+        z, v = float(self.data.qpos[self._leg_q]), float(self.data.qvel[self._leg_v])
+        return v + math.sqrt(v * v + 2.0 * max(z, 0.0))  # g = 1 in scaled units
+
     def lock_stroke(self) -> None:
         """Switch on the equality that holds the stroke where it is now."""
         self.model.eq_data[self._lock][0] = self.stroke()
@@ -319,6 +352,7 @@ def run_jump(robot: RobotSpec, config: SimConfig = SimConfig(),
     except ValueError as error:
         return JumpOutcome(status=Status.REJECTED, message=str(error))
     outcome = JumpOutcome(status=Status.OK, message="", timestep=sim.dt * sim.scale.time,
+                          flight_timestep=sim.flight_dt * sim.scale.time,
                           contact_stiffness=sim.contact_stiffness,
                           stop_stiffness=sim.stop_stiffness, damping_ratio=config.damping_ratio,
                           force_scale=config.force_scale, landing=config.landing)
@@ -337,6 +371,8 @@ def run_jump(robot: RobotSpec, config: SimConfig = SimConfig(),
         outcome.status = Status.DIVERGED
         outcome.message = f"simulation diverged during {runner.phase.name.lower()}: {error}"
     outcome.steps = runner.steps
+    outcome.flight_steps = runner.flight_steps
+    outcome.sim_time = runner.seconds()
     outcome.wall_time = time.perf_counter() - wall_start
     return outcome
 
@@ -353,6 +389,7 @@ class _Runner:
         self.should_stop = should_stop
         self.phase = Phase.CROUCHED
         self.steps = 0
+        self.flight_steps = 0
         s = sim.scale
         self.sample_dt = sim.config.sample_period / s.time if sim.config.sample_period > 0 else math.inf
         self.next_sample = 0.0
@@ -368,9 +405,10 @@ class _Runner:
             self.t_end = self.settle_time + 20.0 * ts.stroke + 4.0 * math.sqrt(2.0 * h_bound) + 10.0
         outcome.max_sim_time = self.t_end * s.time
         # Refuse up front what could not finish within MAX_STEPS even on its shortest path.
-        shortest = (self.settle_time + ts.stroke + 2.0 * math.sqrt(2.0 * h_bound)
-                    + SETTLED_CONTACT_TIMES * ts.contact) if sim.config.max_sim_time <= 0.0 else 0.0
-        if shortest / sim.dt > MAX_STEPS:
+        shortest = ((self.settle_time + ts.stroke + SETTLED_CONTACT_TIMES * ts.contact) / sim.dt
+                    + 2.0 * math.sqrt(2.0 * h_bound) / sim.flight_dt
+                    if sim.config.max_sim_time <= 0.0 else 0.0)
+        if shortest > MAX_STEPS:
             raise ValueError(f"timestep: a jump that may rise {h_bound * s.length:.3g} m in steps "
                              f"of {sim.dt * s.time:.3g} s would take more than {MAX_STEPS} steps")
 
@@ -482,49 +520,72 @@ class _Runner:
         return True
 
     def flight(self) -> None:
-        """Until the apex of the CoM, interpolated between the two steps that bracket it."""
+        """Until the apex of the CoM, interpolated between the two steps that bracket it.
+
+        Fine Euler steps while the catch rings out, then coarse RK4 (FLIGHT_STEPS_PER_FALL_TIME).
+        """
         sim, out = self.sim, self.out
         if sim.config.landing == Landing.LOCKED:
             sim.set_contact_mass(sim.m_leg + sim.m_body)
         elif sim.config.landing == Landing.BRAKE:
             sim.set_contact_mass(sim.m_leg)
-        state_size = mujoco.mj_stateSize(sim.model, mujoco.mjtState.mjSTATE_INTEGRATION)
-        saved = np.empty(state_size)
-        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        coarse_from = sim.data.time + FLIGHT_FINE_STOP_TIMES * sim.time_scales.stop
+        coarse = False
         while True:
-            # Chunks of steps (in C) while the CoM still rises, ending short of the next state
-            # sample; the chunk that passes the apex is replayed step by step.
-            room = (self.next_sample - sim.data.time) / sim.dt - 1.0  # steps before a sample
-            chunk = FLIGHT_CHUNK if room >= FLIGHT_CHUNK else int(room)
-            if chunk >= 2:
-                mujoco.mj_getState(sim.model, sim.data, saved, spec)
-                mujoco.mj_step(sim.model, sim.data, nstep=chunk)
-                _, v = sim.com()
-                if v > 0.0 and sim.ground_force() <= 0.0:
-                    self.steps += chunk
-                    self.housekeeping()
-                    continue
-                mujoco.mj_setState(sim.model, sim.data, saved, spec)
+            if not coarse and sim.data.time >= coarse_from:
+                sim.use_flight_steps(True)
+                coarse = True
+            dt = sim.model.opt.timestep
             z_prev, v_prev = sim.com()
             self.step()
+            self.flight_steps += coarse
             z, v = sim.com()
+            if sim.ground_force() > 0.0:
+                raise _Diverged("the foot touched the ground again before the apex")
             if v <= 0.0:
                 frac = v_prev / (v_prev - v)  # velocity is linear in time in free flight
-                t_apex = sim.data.time - sim.dt + frac * sim.dt
-                z_apex = z_prev + 0.5 * v_prev * frac * sim.dt  # area under the velocity line
+                t_apex = sim.data.time - dt + frac * dt
+                z_apex = z_prev + 0.5 * v_prev * frac * dt  # area under the velocity line
                 out.t_apex = t_apex * sim.scale.time
                 out.h_max = (z_apex - self.z_liftoff) * sim.scale.length
                 return
+
+    def descend(self) -> None:
+        """Coarse RK4 steps down from the apex while touchdown is far; then fine Euler again."""
+        sim = self.sim
+        margin = FLIGHT_FINE_STOP_TIMES * sim.time_scales.stop + sim.flight_dt
+        while (sim.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
+               and sim.time_to_touchdown() > margin):
+            self.step()
+            self.flight_steps += 1
             if sim.ground_force() > 0.0:
-                raise _Diverged("the foot touched the ground again before the apex")
+                raise _Diverged("the foot reached the ground within one flight step")
+        sim.use_flight_steps(False)
+
+    def step_to_ground(self) -> None:
+        """One fine step, shortened if the foot would pass the ground within it: contact then
+        starts at a step boundary, so the impact does not depend on where in a step it falls."""
+        sim = self.sim
+        z, v = float(sim.data.qpos[sim._leg_q]), float(sim.data.qvel[sim._leg_v])
+        # semi-implicit Euler, g = 1: after a step h the foot is at z + h (v - h). Aim just
+        # below the ground, so the next step surely starts with the contact in place.
+        z += TOUCHDOWN_DEPTH
+        h = 0.5 * (v + math.sqrt(v * v + 4.0 * z)) if z > 0.0 else 0.0
+        if 0.0 < h < sim.dt:
+            sim.model.opt.timestep = h
+            self.step()
+            sim.model.opt.timestep = sim.dt
+        else:
+            self.step()
 
     def land(self) -> None:
         """From the apex down to touchdown, then braking (or locked) until at rest."""
         sim, out = self.sim, self.out
         scale = sim.scale
         qvel = sim.data.qvel
+        self.descend()
         while sim.ground_force() <= 0.0:
-            self.step()
+            self.step_to_ground()
         out.t_touchdown = self.seconds()
         v_land = max(abs(qvel[sim._leg_v]), 1e-12)
         self.enter(Phase.LANDING)

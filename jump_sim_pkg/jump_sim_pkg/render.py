@@ -31,6 +31,7 @@ def robot_of_report(design: dict) -> RobotSpec:
 def config_of_report(sim: dict, sample_period: float) -> SimConfig:
     s = sim["settings"]
     return SimConfig(force_scale=s["force_scale"], timestep=s["timestep"],
+                     flight_timestep=s["flight_timestep"],
                      landing=LANDING_NAMES[s["landing_mode"]],
                      damping_ratio=s["contact_damping_ratio"], sample_period=sample_period)
 

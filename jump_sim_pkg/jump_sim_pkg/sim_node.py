@@ -50,7 +50,11 @@ class SimNode(Node):
         self.declare_parameter("force_scale", 1.0, _float_param(
             "the actuator delivers force_scale * F [-]", 1e-6, 1e3))
         self.declare_parameter("timestep", 0.0, _float_param(
-            "MuJoCo timestep [s]; 0 = chosen from the robot's time scales", 0.0, 1.0))
+            "MuJoCo timestep (Euler) on the ground and at impacts [s]; 0 = chosen from the "
+            "robot's time scales", 0.0, 1.0))
+        self.declare_parameter("flight_timestep", 0.0, _float_param(
+            "MuJoCo timestep (RK4) in free flight [s]; 0 = sqrt(l/g)/200, at most the publish "
+            "period", 0.0, 1.0))
         self.declare_parameter("landing_mode", "brake", ParameterDescriptor(
             description="landing model: brake (stroke as shock absorber, braked at up to F), "
                         "locked (stroke locked, the whole robot strikes), none (stop at the apex)"))
@@ -119,7 +123,9 @@ class SimNode(Node):
             raise ValueError(f"settings.landing_mode: unknown value {settings.landing_mode}")
         rate = self.get_parameter("publish_rate").value
         return SimConfig(force_scale=pick(settings.force_scale, "force_scale"),
-                         timestep=pick(settings.timestep, "timestep"), landing=landing,
+                         timestep=pick(settings.timestep, "timestep"),
+                         flight_timestep=pick(settings.flight_timestep, "flight_timestep"),
+                         landing=landing,
                          max_sim_time=pick(settings.max_sim_time, "max_sim_time"),
                          sample_period=1.0 / rate if rate > 0.0 else 0.0,
                          real_time_factor=self.get_parameter("real_time_factor").value,
@@ -169,7 +175,7 @@ class SimNode(Node):
                     context=self.context)
 
             outcome = run_jump(robot, config, on_sample, on_phase, stop)
-            self._sim_clock = offset + outcome.steps * outcome.timestep
+            self._sim_clock = offset + outcome.sim_time
             result = convert.result_msg(outcome, design)
             result.header.stamp = self.get_clock().now().to_msg()
             self._result_pub.publish(result)
