@@ -62,6 +62,12 @@ SETTLED_SPEED_FRACTION = 1e-4  # [-]
 SETTLED_CONTACT_TIMES = 50.0  # [-]
 # The foot is brought this far below the ground by the step that ends at touchdown [l].
 TOUCHDOWN_DEPTH = 1e-12  # [-]
+# Steps taken in C between state samples while no event is near, at most [-]: bounds the
+# latency of cancelling and of the divergence check.
+CHUNK_STEPS = 256  # [-]
+# After touchdown every step is watched for the impact's peak load for this long, in
+# time constants of the landing contact; after that, at the end of each chunk of steps.
+IMPACT_CONTACT_TIMES = 20.0  # [-]
 # Braking gain after touchdown, in units of (force / lift-off speed): saturates at F nearly
 # all the way down, then damps the last of the relative motion.
 BRAKE_GAIN = 50.0  # [-]
@@ -222,6 +228,7 @@ class JumpSimulation:
         self._stroke_q = m.joint("stroke").qposadr[0]
         self._stroke_v = m.joint("stroke").dofadr[0]
         self._push = m.actuator("push").id
+        self._brake = m.actuator("brake").id
         self._lock = m.equality("lock").id
         self._foot = m.geom("foot").id
         self._ground = m.geom("ground").id
@@ -233,15 +240,19 @@ class JumpSimulation:
         self.force = ScaledRobot.of(robot, config.force_scale).force  # [scaled]
         self.contact_stiffness = robot.axial_stiffness  # [N/m], see robot.solref_for
         self.stop_stiffness = robot.axial_stiffness  # [N/m]
+        # MjData's arrays, resolved once (each attribute access builds a new numpy view)
+        d = self.data
+        self.qpos, self.qvel, self.ctrl = d.qpos, d.qvel, d.ctrl
+        self.qfrc_constraint, self.qfrc_actuator = d.qfrc_constraint, d.qfrc_actuator
 
     # --- named readouts, scaled units -----------------------------------------------------
 
     def stroke(self) -> float:
-        return float(self.data.qpos[self._stroke_q])
+        return float(self.qpos[self._stroke_q])
 
     def _bodies(self) -> tuple[float, float, float, float, float, float]:
         """Foot height, stroke and body height, and their velocities [scaled]."""
-        qpos, qvel = self.data.qpos, self.data.qvel
+        qpos, qvel = self.qpos, self.qvel
         z_foot, q = float(qpos[self._leg_q]), float(qpos[self._stroke_q])
         v_foot, v_q = float(qvel[self._leg_v]), float(qvel[self._stroke_v])
         return z_foot, q, z_foot + self.body_offset + q, v_foot, v_q, v_foot + v_q
@@ -259,16 +270,21 @@ class JumpSimulation:
 
     def ground_force(self) -> float:
         """Normal force of the ground on the foot [scaled]: the constraint force on leg_z."""
-        return float(self.data.qfrc_constraint[self._leg_v])
+        return float(self.qfrc_constraint[self._leg_v])
+
+    def stroke_force(self) -> float:
+        """Force of the actuators along the stroke, push and brake [scaled]."""
+        return float(self.qfrc_actuator[self._stroke_v])
 
     def leg_force(self) -> float:
         """Compressive force in the leg column [scaled], the larger of its two ends.
 
         Foot end: the ground's normal force. Top end: what the body presses on it along the
-        stroke, actuator force plus end-stop and lock forces (negative = tension).
+        stroke, actuator forces plus end-stop and lock forces (negative = tension).
         """
-        top = self.data.actuator_force[self._push] + self.data.qfrc_constraint[self._stroke_v]
-        return max(float(self.data.qfrc_constraint[self._leg_v]), float(top), 0.0)
+        f = self.qfrc_constraint
+        top = float(self.qfrc_actuator[self._stroke_v]) + float(f[self._stroke_v])
+        return max(float(f[self._leg_v]), top, 0.0)
 
     def sample(self, phase: Phase) -> Sample:
         """The current state in SI units."""
@@ -281,7 +297,7 @@ class JumpSimulation:
             leg_velocity=v_leg * s.velocity, stroke=q * s.length, stroke_velocity=v_q * s.velocity,
             com_height=z_com * s.length, com_velocity=v_com * s.velocity,
             ground_force=self.ground_force() * s.force, leg_force=self.leg_force() * s.force,
-            actuator_force=float(d.actuator_force[self._push]) * s.force)
+            actuator_force=self.stroke_force() * s.force)
 
     def set_contact_mass(self, effective_mass: float) -> None:
         """Re-tune the ground contact so it has stiffness K on the mass that strikes it."""
@@ -300,8 +316,15 @@ class JumpSimulation:
 
     def time_to_touchdown(self) -> float:
         """Scaled time until the foot reaches the ground on its present ballistic path."""
-        z, v = float(self.data.qpos[self._leg_q]), float(self.data.qvel[self._leg_v])
+        z, v = float(self.qpos[self._leg_q]), float(self.qvel[self._leg_v])
         return v + math.sqrt(v * v + 2.0 * max(z, 0.0))  # g = 1 in scaled units
+
+    def brake_stroke(self, gain: float) -> None:
+        """Push off; the brake holds the body's weight and damps the stroke: force
+        m_b g - gain * stroke velocity, within +-F [scaled gain: force per velocity]."""
+        self.ctrl[self._push] = 0.0
+        self.ctrl[self._brake] = self.m_body
+        self.model.actuator_biasprm[self._brake][2] = -gain
 
     def lock_stroke(self) -> None:
         """Switch on the equality that holds the stroke where it is now."""
@@ -390,6 +413,7 @@ class _Runner:
         self.phase = Phase.CROUCHED
         self.steps = 0
         self.flight_steps = 0
+        self.next_housekeeping = 0
         s = sim.scale
         self.sample_dt = sim.config.sample_period / s.time if sim.config.sample_period > 0 else math.inf
         self.next_sample = 0.0
@@ -421,10 +445,31 @@ class _Runner:
         if data.time >= self.next_sample:
             self.next_sample += self.sample_dt
             self.emit(self.on_sample)
-        if self.steps % 256 == 0:
+        if self.steps >= self.next_housekeeping:
             self.housekeeping()
 
+    def chunk_size(self, most: int) -> int:
+        """How many steps may go in one C call: at most `most` and CHUNK_STEPS, ending short of
+        the next state sample (which the single step after the chunk emits)."""
+        chunk = min(most, CHUNK_STEPS)
+        if self.next_sample < math.inf:
+            chunk = min(chunk, math.ceil((self.next_sample - self.sim.data.time)
+                                         / self.sim.model.opt.timestep) - 1)
+        return chunk
+
+    def advance(self, most: int) -> None:
+        """Up to `most` steps with nothing to watch, in one C call where it can."""
+        sim = self.sim
+        chunk = self.chunk_size(most)
+        if chunk >= 2:
+            mujoco.mj_step(sim.model, sim.data, nstep=chunk)
+            self.steps += chunk
+            self.housekeeping()
+        else:
+            self.step()
+
     def housekeeping(self) -> None:
+        self.next_housekeeping = self.steps + CHUNK_STEPS
         self.sim.check_finite()
         self.pacer.wait(self.sim.data.time)
         if self.should_stop is not None and time.perf_counter() >= self.next_poll:
@@ -472,7 +517,7 @@ class _Runner:
         self.enter(Phase.CROUCHED)
         sim.data.ctrl[sim._push] = 0.0
         while sim.data.time < self.settle_time:
-            self.step()
+            self.advance(math.ceil((self.settle_time - sim.data.time) / sim.dt))
         sim.check_finite()
 
     def stroke(self) -> bool:
@@ -488,10 +533,25 @@ class _Runner:
         sim.data.ctrl[sim._push] = sim.force
         out.t_stroke_start = self.seconds()
         self.enter(Phase.STROKE)
-        qpos, qvel = sim.data.qpos, sim.data.qvel
+        qpos, qvel = sim.qpos, sim.qvel
         peak = 0.0
-        q_prev, v_prev, t_prev = sim.stroke(), 0.0, sim.data.time
+        # Relative acceleration of the stroke is at most F over the reduced mass (+ g margin).
+        reduced = sim.m_body * sim.m_leg / (sim.m_body + sim.m_leg)
+        accel = sim.force / reduced + 1.0
         while True:
+            # Chunks in C while the stop is surely out of reach (half the distance left, at the
+            # largest possible acceleration); the last steps before the catch one by one.
+            gap, v = 0.5 * (sim.l_acc - qpos[sim._stroke_q]), abs(qvel[sim._stroke_v])
+            reach = (math.sqrt(v * v + 2.0 * accel * gap) - v) / accel if gap > 0.0 else 0.0
+            chunk = self.chunk_size(int(reach / sim.dt))
+            if chunk >= 2:
+                mujoco.mj_step(sim.model, sim.data, nstep=chunk)
+                self.steps += chunk
+                self.housekeeping()
+                peak = max(peak, sim.leg_force())
+                continue
+            q_prev, v_prev = qpos[sim._stroke_q], qvel[sim._leg_v] + qvel[sim._stroke_v]
+            t_prev = sim.data.time
             self.step()
             peak = max(peak, sim.leg_force())
             q = qpos[sim._stroke_q]
@@ -501,7 +561,6 @@ class _Runner:
                 out.v_stroke_end = (v_prev + frac * (v_body - v_prev)) * scale.velocity
                 out.t_catch = (t_prev + frac * (sim.data.time - t_prev)) * scale.time
                 break
-            q_prev, v_prev, t_prev = q, v_body, sim.data.time
         # The stroke is over: the actuator stops pushing; the end stop pulls the leg up.
         sim.data.ctrl[sim._push] = 0.0
         while self.sim.ground_force() > 0.0 or qvel[sim._leg_v] <= 0.0:
@@ -592,16 +651,19 @@ class _Runner:
         if sim.config.landing == Landing.LOCKED:
             sim.lock_stroke()
             sim.data.ctrl[sim._push] = 0.0
-        gain = BRAKE_GAIN * sim.force / v_land
+        else:
+            sim.brake_stroke(BRAKE_GAIN * sim.force / v_land)
         limit = SETTLED_SPEED_FRACTION * self.v_liftoff
         quiet_needed = SETTLED_CONTACT_TIMES * sim.time_scales.contact
+        impact_end = sim.data.time + IMPACT_CONTACT_TIMES * max(sim.time_scales.contact,
+                                                                 sim.time_scales.stop)
         quiet_since = None
         peak = 0.0
         while True:
-            if sim.config.landing == Landing.BRAKE:
-                brake = sim.m_body - gain * qvel[sim._stroke_v]  # hold the weight, damp the stroke
-                sim.data.ctrl[sim._push] = min(sim.force, max(-sim.force, brake))
-            self.step()
+            if sim.data.time < impact_end:
+                self.step()
+            else:
+                self.advance(CHUNK_STEPS)
             peak = max(peak, sim.leg_force())
             if abs(qvel[sim._leg_v]) < limit and abs(qvel[sim._stroke_v]) < limit:
                 quiet_since = sim.data.time if quiet_since is None else quiet_since

@@ -187,6 +187,14 @@ def build_model(robot: RobotSpec, force_scale: float, timestep: float,
     spec.add_actuator(name="push", target="stroke", trntype=mujoco.mjtTrn.mjTRN_JOINT,
                       gear=[1.0, 0, 0, 0, 0, 0], ctrllimited=mujoco.mjtLimited.mjLIMITED_TRUE,
                       ctrlrange=[-1.0001 * force, 1.0001 * force])
+    # The landing brake: force = ctrl - gain * stroke velocity, within +-F (gain in biasprm[2],
+    # set at touchdown), so MuJoCo runs the brake law inside its own steps.
+    spec.add_actuator(name="brake", target="stroke", trntype=mujoco.mjtTrn.mjTRN_JOINT,
+                      gear=[1.0, 0, 0, 0, 0, 0], gaintype=mujoco.mjtGain.mjGAIN_FIXED,
+                      gainprm=[1.0] + [0.0] * 9, biastype=mujoco.mjtBias.mjBIAS_AFFINE,
+                      biasprm=[0.0] * 10, ctrllimited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                      ctrlrange=[-1.0001 * force, 1.0001 * force],
+                      forcelimited=mujoco.mjtLimited.mjLIMITED_TRUE, forcerange=[-force, force])
     # Locks the stroke where it is for a rigid landing; its data[0] is set when switched on.
     spec.add_equality(name="lock", type=mujoco.mjtEq.mjEQ_JOINT, name1="stroke", active=False,
                       solref=stop_solref, solimp=impedance)
