@@ -13,6 +13,7 @@ from jump_design_pkg.qos import RELIABLE_EVENTS, SENSOR_STATE
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from conftest import run_jumpctl
@@ -30,9 +31,10 @@ def design(client, l=0.1, j_hat=0.92, m_hat=1.9):
 def test_jump_passes_and_streams_state(start_stack, stack_client):
     start_stack()
     assert stack_client.stack_ready(READY)
-    states, joints, diagnostics = [], [], []
+    states, joints, diagnostics, clocks = [], [], [], []
     node = stack_client.node
     node.create_subscription(JumpState, "/jump/state", states.append, SENSOR_STATE)
+    node.create_subscription(Clock, "/clock", clocks.append, SENSOR_STATE)
     node.create_subscription(JointState, "/joint_states", joints.append, SENSOR_STATE)
     node.create_subscription(DiagnosticArray, "/diagnostics", diagnostics.append, RELIABLE_EVENTS)
     time.sleep(1.0)  # let the new subscriptions match
@@ -52,6 +54,13 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
     assert all(b > a for a, b in zip(stamps, stamps[1:]))
     assert max(s.com_height for s in ours) > ours[0].com_height + 0.5 * d.predicted_h_max
     assert joints and list(joints[-1].name) == ["leg_z", "stroke"]
+    # /clock: sim time, never backwards, at the default 100 Hz (states at 1 kHz; best effort,
+    # so a Python subscriber may miss some of those, and counting them proves nothing)
+    ticks = [c.clock.sec + 1e-9 * c.clock.nanosec for c in clocks]
+    assert len(ticks) > 10 and all(b > a for a, b in zip(ticks, ticks[1:]))
+    run_ticks = [t for t in ticks if stamps[0] <= t <= stamps[-1]]
+    spacing = (run_ticks[-1] - run_ticks[0]) / (len(run_ticks) - 1)
+    assert abs(spacing - 0.01) < 0.002, spacing
     deadline = time.monotonic() + 5.0
     while not diagnostics and time.monotonic() < deadline:
         time.sleep(0.05)

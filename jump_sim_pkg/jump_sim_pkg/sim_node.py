@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import queue
 import threading
 from typing import Callable, Optional
@@ -60,6 +61,9 @@ class SimNode(Node):
                         "locked (stroke locked, the whole robot strikes), none (stop at the apex)"))
         self.declare_parameter("publish_rate", 1000.0, _float_param(
             "JumpState and JointState rate in sim time [Hz]; 0 = phase changes only", 0.0, 1e6))
+        self.declare_parameter("clock_rate", 100.0, _float_param(
+            "/clock rate in sim time [Hz], at most publish_rate; 0 = with every state sample. "
+            "Each message published costs about 10 us of the run (see bench/)", 0.0, 1e6))
         self.declare_parameter("real_time_factor", 0.0, _float_param(
             "0 = as fast as possible, 1 = wall-clock real time [-]", 0.0, 1e3))
         self.declare_parameter("damping_ratio", 1.0, _float_param(
@@ -151,11 +155,17 @@ class SimNode(Node):
                 return result
             offset = self._sim_clock
             design_id = design.design_id
+            clock_rate = self.get_parameter("clock_rate").value
+            clock_period = 1.0 / clock_rate if clock_rate > 0.0 else 0.0
+            next_clock = [0.0]  # sim time of the next /clock [s]
 
             def on_sample(sample: Sample) -> None:
                 stamp = _stamp(offset + sample.time)
-                self._clock_msg.clock = stamp
-                self._clock_pub.publish(self._clock_msg)
+                if sample.time >= next_clock[0]:  # on a grid of clock periods in sim time
+                    if clock_period > 0.0:
+                        next_clock[0] = (math.floor(sample.time / clock_period) + 1.0) * clock_period
+                    self._clock_msg.clock = stamp
+                    self._clock_pub.publish(self._clock_msg)
                 joints = self._joint_msg
                 joints.header.stamp = stamp
                 joints.position[0], joints.position[1] = sample.leg_height, sample.stroke
