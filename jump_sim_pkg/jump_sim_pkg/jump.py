@@ -61,7 +61,7 @@ SETTLED_SPEED_FRACTION = 1e-4  # [-]
 # ... for this long, in ground-contact time constants.
 SETTLED_CONTACT_TIMES = 50.0  # [-]
 # The foot is brought this far below the ground by the step that ends at touchdown [l].
-TOUCHDOWN_DEPTH = 1e-12  # [-]
+TOUCHDOWN_DEPTH = 1e-12  # [l]
 # Steps taken in C between state samples while no event is near, at most [-]: bounds the
 # latency of cancelling and of the divergence check.
 CHUNK_STEPS = 256  # [-]
