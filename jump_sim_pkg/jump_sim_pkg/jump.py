@@ -459,14 +459,17 @@ class _Runner:
 
     def advance(self, most: int) -> None:
         """Up to `most` steps with nothing to watch, in one C call where it can."""
-        sim = self.sim
         chunk = self.chunk_size(most)
         if chunk >= 2:
-            mujoco.mj_step(sim.model, sim.data, nstep=chunk)
-            self.steps += chunk
-            self.housekeeping()
+            self.step_chunk(chunk)
         else:
             self.step()
+
+    def step_chunk(self, steps: int) -> None:
+        """`steps` steps in one C call (which releases the GIL), then the periodic checks."""
+        mujoco.mj_step(self.sim.model, self.sim.data, nstep=steps)
+        self.steps += steps
+        self.housekeeping()
 
     def housekeeping(self) -> None:
         self.next_housekeeping = self.steps + CHUNK_STEPS
@@ -545,9 +548,7 @@ class _Runner:
             reach = (math.sqrt(v * v + 2.0 * accel * gap) - v) / accel if gap > 0.0 else 0.0
             chunk = self.chunk_size(int(reach / sim.dt))
             if chunk >= 2:
-                mujoco.mj_step(sim.model, sim.data, nstep=chunk)
-                self.steps += chunk
-                self.housekeeping()
+                self.step_chunk(chunk)
                 peak = max(peak, sim.leg_force())
                 continue
             q_prev, v_prev = qpos[sim._stroke_q], qvel[sim._leg_v] + qvel[sim._stroke_v]
