@@ -41,15 +41,13 @@ class RosClient:
         self.node = Node(name, context=self.context)
         self._thread: Optional[threading.Thread] = None
         self._spin_lock = threading.Lock()  # one caller's thread spins the executor at a time
+        self._executor = (SingleThreadedExecutor(context=self.context) if background
+                          else EventsExecutor(context=self.context))
+        self._executor.add_node(self.node)
         if background:
-            self._executor = SingleThreadedExecutor(context=self.context)
-            self._executor.add_node(self.node)
             self._thread = threading.Thread(target=self._spin, name=f"{name}-executor",
                                             daemon=True)
             self._thread.start()
-        else:
-            self._executor = EventsExecutor(context=self.context)
-            self._executor.add_node(self.node)
 
     def _spin(self) -> None:
         try:
