@@ -14,7 +14,6 @@ import time
 from typing import Callable, Optional
 
 import mujoco
-import numpy as np
 
 from jump_sim_pkg.robot import (RobotSpec, Scale, ScaledRobot, TimeScales, build_model,
                                 solref_for)
@@ -119,7 +118,7 @@ class SimConfig:
             raise ValueError(f"landing: must be one of {[m.name for m in Landing]}")
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(slots=True)
 class Sample:
     """The robot's state at one instant, SI units; heights above the ground."""
 
@@ -171,8 +170,9 @@ class JumpOutcome:
     mujoco_version: str = mujoco.__version__
 
 
-_WARNINGS = [(name, int(kind)) for name, kind in mujoco.mjtWarning.__members__.items()
-             if name != "mjNWARNING"]
+# MuJoCo warning names by their index in mjData.warning
+_WARNING_NAMES = {int(kind): name for name, kind in mujoco.mjtWarning.__members__.items()
+                  if name != "mjNWARNING"}
 
 
 class Cancelled(Exception):
@@ -244,6 +244,7 @@ class JumpSimulation:
         d = self.data
         self.qpos, self.qvel, self.ctrl = d.qpos, d.qvel, d.ctrl
         self.qfrc_constraint, self.qfrc_actuator = d.qfrc_constraint, d.qfrc_actuator
+        self._warning_counts = d.warning.number  # a live view of every warning's count
 
     # --- named readouts, scaled units -----------------------------------------------------
 
@@ -252,9 +253,9 @@ class JumpSimulation:
 
     def _bodies(self) -> tuple[float, float, float, float, float, float]:
         """Foot height, stroke and body height, and their velocities [scaled]."""
-        qpos, qvel = self.qpos, self.qvel
-        z_foot, q = float(qpos[self._leg_q]), float(qpos[self._stroke_q])
-        v_foot, v_q = float(qvel[self._leg_v]), float(qvel[self._stroke_v])
+        qpos, qvel = self.qpos.tolist(), self.qvel.tolist()
+        z_foot, q = qpos[self._leg_q], qpos[self._stroke_q]
+        v_foot, v_q = qvel[self._leg_v], qvel[self._stroke_v]
         return z_foot, q, z_foot + self.body_offset + q, v_foot, v_q, v_foot + v_q
 
     def _com_of(self, z_foot: float, z_body: float, v_foot: float,
@@ -272,32 +273,32 @@ class JumpSimulation:
         """Normal force of the ground on the foot [scaled]: the constraint force on leg_z."""
         return float(self.qfrc_constraint[self._leg_v])
 
-    def stroke_force(self) -> float:
-        """Force of the actuators along the stroke, push and brake [scaled]."""
-        return float(self.qfrc_actuator[self._stroke_v])
+    def _forces(self) -> tuple[float, float, float]:
+        """Ground normal force, stroke actuator force and leg column compression [scaled].
+
+        The column's compression is the larger of its two ends. Foot end: the ground's normal
+        force. Top end: what the body presses on it along the stroke, actuator forces plus
+        end-stop and lock forces (negative = tension).
+        """
+        constraint, actuator = self.qfrc_constraint.tolist(), self.qfrc_actuator.tolist()
+        ground, stroke = constraint[self._leg_v], actuator[self._stroke_v]
+        return ground, stroke, max(ground, stroke + constraint[self._stroke_v], 0.0)
 
     def leg_force(self) -> float:
-        """Compressive force in the leg column [scaled], the larger of its two ends.
-
-        Foot end: the ground's normal force. Top end: what the body presses on it along the
-        stroke, actuator forces plus end-stop and lock forces (negative = tension).
-        """
-        f = self.qfrc_constraint
-        top = float(self.qfrc_actuator[self._stroke_v]) + float(f[self._stroke_v])
-        return max(float(f[self._leg_v]), top, 0.0)
+        """Compressive force in the leg column [scaled] (see _forces)."""
+        return self._forces()[2]
 
     def sample(self, phase: Phase) -> Sample:
         """The current state in SI units."""
-        s, d = self.scale, self.data
+        s = self.scale
         z_leg, q, z_body, v_leg, v_q, v_body = self._bodies()
         z_com, v_com = self._com_of(z_leg, z_body, v_leg, v_body)
-        return Sample(
-            time=d.time * s.time, phase=phase, body_height=z_body * s.length,
-            body_velocity=v_body * s.velocity, leg_height=z_leg * s.length,
-            leg_velocity=v_leg * s.velocity, stroke=q * s.length, stroke_velocity=v_q * s.velocity,
-            com_height=z_com * s.length, com_velocity=v_com * s.velocity,
-            ground_force=self.ground_force() * s.force, leg_force=self.leg_force() * s.force,
-            actuator_force=self.stroke_force() * s.force)
+        ground, stroke_force, leg_force = self._forces()
+        length, velocity, force = s.length, s.velocity, s.force
+        return Sample(self.data.time * s.time, phase, z_body * length, v_body * velocity,
+                      z_leg * length, v_leg * velocity, q * length, v_q * velocity,
+                      z_com * length, v_com * velocity, ground * force, leg_force * force,
+                      stroke_force * force)
 
     def set_contact_mass(self, effective_mass: float) -> None:
         """Re-tune the ground contact so it has stiffness K on the mass that strikes it."""
@@ -333,12 +334,12 @@ class JumpSimulation:
 
     def check_finite(self) -> None:
         """Raise _Diverged on a MuJoCo warning or a non-finite state."""
-        warnings = self.data.warning
-        for name, kind in _WARNINGS:
-            if warnings[kind].number > 0:
-                raise _Diverged(f"MuJoCo warning {name} at t = "
-                                f"{self.data.time * self.scale.time:.6g} s")
-        if not (np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))):
+        counts = self._warning_counts.tolist()
+        if any(counts):
+            name = _WARNING_NAMES.get(next(i for i, n in enumerate(counts) if n), "unknown")
+            raise _Diverged(f"MuJoCo warning {name} at t = "
+                            f"{self.data.time * self.scale.time:.6g} s")
+        if not all(map(math.isfinite, self.qpos.tolist() + self.qvel.tolist())):
             raise _Diverged("non-finite state")
 
 
