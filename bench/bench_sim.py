@@ -45,7 +45,8 @@ def bare_loop(run: JumpOutcome) -> float:
 def main() -> None:
     core = run_jump(robot(), SimConfig())  # samples at 1 kHz, as the node does, with no ROS
     bare = min(bare_loop(core) for _ in range(REPEAT))
-    core_wall = min(run_jump(robot(), SimConfig()).wall_time for _ in range(REPEAT))
+    core_wall = min(run_jump(robot(), SimConfig(), on_sample=lambda sample: None).wall_time
+                    for _ in range(REPEAT))  # every Sample built, none published
     quiet_wall = min(run_jump(robot(), SimConfig(sample_period=0.0)).wall_time
                      for _ in range(REPEAT))
     sim_time = core.sim_time
@@ -55,8 +56,8 @@ def main() -> None:
     print(f"bare Python loop of mj_step:          {bare * 1e3:7.1f} ms  "
           f"({sim_time / bare:.0f}x faster than real time)")
     print(f"pure core run_jump, no samples:       {quiet_wall * 1e3:7.1f} ms  ratio "
-          f"{quiet_wall / bare:.2f}")
-    print(f"pure core run_jump, samples at 1 kHz: {core_wall * 1e3:7.1f} ms  ratio "
+          f"{quiet_wall / bare:.2f}  (its flight steps are not capped at 1 ms: fewer of them)")
+    print(f"pure core run_jump, Samples at 1 kHz: {core_wall * 1e3:7.1f} ms  ratio "
           f"{core_wall / bare:.2f}")
     with Stack(log_file=subprocess.DEVNULL):
         with StackClient("bench_sim") as client:

@@ -54,6 +54,17 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
     assert all(b > a for a, b in zip(stamps, stamps[1:]))
     assert max(s.com_height for s in ours) > ours[0].com_height + 0.5 * d.predicted_h_max
     assert joints and list(joints[-1].name) == ["leg_z", "stroke"]
+    # both streams are serialized by the node itself (jump_sim_pkg.cdr): they agree sample by
+    # sample as the subscriber's deserializer reads them
+    by_stamp = {(s.header.stamp.sec, s.header.stamp.nanosec): s for s in ours}
+    paired = [(j, by_stamp[(j.header.stamp.sec, j.header.stamp.nanosec)]) for j in joints
+              if (j.header.stamp.sec, j.header.stamp.nanosec) in by_stamp]
+    assert len(paired) > 10
+    for joint, state in paired:
+        assert list(joint.position) == [state.leg_height, state.stroke]
+        assert list(joint.effort) == [state.ground_force, state.actuator_force]
+        assert joint.velocity[0] == state.leg_velocity
+        assert abs(state.com_height) < 10.0 and state.phase <= JumpState.PHASE_SETTLED
     # /clock: sim time, never backwards, at the default 100 Hz (states at 1 kHz; best effort,
     # so a Python subscriber may miss some of those, and counting them proves nothing)
     ticks = [c.clock.sec + 1e-9 * c.clock.nanosec for c in clocks]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import operator
 
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
@@ -33,22 +34,20 @@ def robot_from_design(design: DesignMsg) -> RobotSpec:
     return RobotSpec(gravity=g, **values)
 
 
+# JumpState's float64 fields in message order; each is the Sample attribute of the same name.
+STATE_FIELDS = ("body_height", "body_velocity", "leg_height", "leg_velocity", "stroke",
+                "com_height", "com_velocity", "ground_force", "leg_force", "actuator_force")
+state_values = operator.attrgetter(*STATE_FIELDS)  # a Sample's STATE_FIELDS as a tuple
+
+
 def state_msg(sample: Sample, design_id: str, stamp, msg: JumpState | None = None) -> JumpState:
     """Fill (or create) a JumpState message from a sample; stamp is a builtin Time."""
     msg = msg if msg is not None else JumpState()
     msg.header.stamp = stamp
     msg.design_id = design_id
     msg.phase = int(sample.phase)
-    msg.body_height = sample.body_height
-    msg.body_velocity = sample.body_velocity
-    msg.leg_height = sample.leg_height
-    msg.leg_velocity = sample.leg_velocity
-    msg.stroke = sample.stroke
-    msg.com_height = sample.com_height
-    msg.com_velocity = sample.com_velocity
-    msg.ground_force = sample.ground_force
-    msg.leg_force = sample.leg_force
-    msg.actuator_force = sample.actuator_force
+    for field, value in zip(STATE_FIELDS, state_values(sample)):
+        setattr(msg, field, value)
     return msg
 
 

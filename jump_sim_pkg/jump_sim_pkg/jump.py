@@ -439,38 +439,29 @@ class _Runner:
 
     # --- stepping ---------------------------------------------------------------------------
 
-    def step(self) -> None:
-        mujoco.mj_step(self.sim.model, self.sim.data)
-        self.steps += 1
-        data = self.sim.data
-        if data.time >= self.next_sample:
+    def step(self, steps: int = 1) -> None:
+        """`steps` steps in one C call (which releases the GIL); then the state sample if one
+        fell due, and the periodic checks if they did."""
+        mujoco.mj_step(self.sim.model, self.sim.data, nstep=steps)
+        self.steps += steps
+        if self.sim.data.time >= self.next_sample:
             self.next_sample += self.sample_dt
             self.emit(self.on_sample)
         if self.steps >= self.next_housekeeping:
             self.housekeeping()
 
     def chunk_size(self, most: int) -> int:
-        """How many steps may go in one C call: at most `most` and CHUNK_STEPS, ending short of
-        the next state sample (which the single step after the chunk emits)."""
+        """How many steps may go in one C call: at most `most` and CHUNK_STEPS, ending with the
+        step that reaches the next state sample, at least one."""
         chunk = min(most, CHUNK_STEPS)
         if self.next_sample < math.inf:
             chunk = min(chunk, math.ceil((self.next_sample - self.sim.data.time)
-                                         / self.sim.model.opt.timestep) - 1)
-        return chunk
+                                         / self.sim.model.opt.timestep))
+        return max(chunk, 1)
 
     def advance(self, most: int) -> None:
         """Up to `most` steps with nothing to watch, in one C call where it can."""
-        chunk = self.chunk_size(most)
-        if chunk >= 2:
-            self.step_chunk(chunk)
-        else:
-            self.step()
-
-    def step_chunk(self, steps: int) -> None:
-        """`steps` steps in one C call (which releases the GIL), then the periodic checks."""
-        mujoco.mj_step(self.sim.model, self.sim.data, nstep=steps)
-        self.steps += steps
-        self.housekeeping()
+        self.step(self.chunk_size(most))
 
     def housekeeping(self) -> None:
         self.next_housekeeping = self.steps + CHUNK_STEPS
@@ -549,7 +540,7 @@ class _Runner:
             reach = (math.sqrt(v * v + 2.0 * accel * gap) - v) / accel if gap > 0.0 else 0.0
             chunk = self.chunk_size(int(reach / sim.dt))
             if chunk >= 2:
-                self.step_chunk(chunk)
+                self.step(chunk)
                 peak = max(peak, sim.leg_force())
                 continue
             q_prev, v_prev = qpos[sim._stroke_q], qvel[sim._leg_v] + qvel[sim._stroke_v]

@@ -25,22 +25,62 @@ from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
 
 from jump_sim_pkg import convert
+from jump_sim_pkg.cdr import (ClockEncoder, JointStateEncoder, JumpStateEncoder,
+                            split_stamp)
 from jump_sim_pkg.jump import Landing, Sample, SimConfig, Status, run_jump
 
 ACTION_NAME = "/jump/simulate"
 STATE_TOPIC = "/jump/state"
 PHASE_TOPIC = "/jump/phase"
 RESULT_TOPIC = "/jump/result"
+JOINT_NAMES = ("leg_z", "stroke")  # the MuJoCo joints, in /joint_states order
 
 
 def _stamp(seconds: float) -> Time:
-    whole = int(seconds)
-    return Time(sec=whole, nanosec=int(round((seconds - whole) * 1e9)) % 1_000_000_000)
+    sec, nanosec = split_stamp(seconds)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 def _float_param(description: str, low: float, high: float) -> ParameterDescriptor:
     return ParameterDescriptor(description=description, floating_point_range=[
         FloatingPointRange(from_value=low, to_value=high)])
+
+
+class _StatePublisher:
+    """Publishes a run's state samples: JointState, JumpState, and /clock at its own rate.
+
+    The messages go out serialized (jump_sim_pkg.cdr): less than half the cost of publishing
+    message objects. (Publishing from a thread of its own, to overlap MuJoCo's steps, which
+    release the GIL, was tried: handing each sample across made a 1 m run slower, about 95 ms
+    against 52 ms.)
+    """
+
+    def __init__(self, joint_pub, state_pub, clock_pub, design_id: str, offset: float,
+                 clock_period: float) -> None:
+        # bound once: this runs at every state sample
+        self._publish_joint, self._publish_state = joint_pub.publish, state_pub.publish
+        self._publish_clock = clock_pub.publish
+        self._encode_state = JumpStateEncoder(design_id, convert.STATE_FIELDS).encode
+        self._encode_joint = JointStateEncoder(JOINT_NAMES).encode
+        self._encode_clock = ClockEncoder().encode
+        self._offset = offset  # [s] sim time of the run's start on /clock
+        self._clock_period = clock_period  # [s] of sim time; 0 = with every sample
+        self._next_clock = 0.0  # [s] sim time of the next /clock
+
+    def publish(self, sample: Sample) -> None:
+        """The run's on_sample."""
+        sec, nanosec = split_stamp(self._offset + sample.time)
+        if sample.time >= self._next_clock:  # on a grid of clock periods in sim time
+            if self._clock_period > 0.0:
+                self._next_clock = (math.floor(sample.time / self._clock_period) + 1.0) \
+                    * self._clock_period
+            self._publish_clock(self._encode_clock(sec, nanosec))
+        self._publish_joint(self._encode_joint(
+            sec, nanosec, (sample.leg_height, sample.stroke),
+            (sample.leg_velocity, sample.stroke_velocity),
+            (sample.ground_force, sample.actuator_force)))
+        self._publish_state(self._encode_state(sec, nanosec, sample.phase,
+                                               convert.state_values(sample)))
 
 
 class SimNode(Node):
@@ -81,10 +121,6 @@ class SimNode(Node):
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RELIABLE_EVENTS)
         self._run_lock = threading.Lock()  # one MuJoCo run at a time; later goals wait
         self._sim_clock = 0.0  # [s] sim time of all finished runs, so /clock never goes back
-        self._joint_msg = JointState(name=["leg_z", "stroke"], position=[0.0, 0.0],
-                                     velocity=[0.0, 0.0], effort=[0.0, 0.0])
-        self._state_msg = JumpState()
-        self._clock_msg = Clock()
 
         group = ReentrantCallbackGroup()
         self._action = ActionServer(self, SimulateJump, ACTION_NAME, self._execute,
@@ -156,23 +192,9 @@ class SimNode(Node):
             offset = self._sim_clock
             design_id = design.design_id
             clock_rate = self.get_parameter("clock_rate").value
-            clock_period = 1.0 / clock_rate if clock_rate > 0.0 else 0.0
-            next_clock = [0.0]  # sim time of the next /clock [s]
-
-            def on_sample(sample: Sample) -> None:
-                stamp = _stamp(offset + sample.time)
-                if sample.time >= next_clock[0]:  # on a grid of clock periods in sim time
-                    if clock_period > 0.0:
-                        next_clock[0] = (math.floor(sample.time / clock_period) + 1.0) * clock_period
-                    self._clock_msg.clock = stamp
-                    self._clock_pub.publish(self._clock_msg)
-                joints = self._joint_msg
-                joints.header.stamp = stamp
-                joints.position[0], joints.position[1] = sample.leg_height, sample.stroke
-                joints.velocity[0], joints.velocity[1] = sample.leg_velocity, sample.stroke_velocity
-                joints.effort[0], joints.effort[1] = sample.ground_force, sample.actuator_force
-                self._joint_pub.publish(joints)
-                self._state_pub.publish(convert.state_msg(sample, design_id, stamp, self._state_msg))
+            streams = _StatePublisher(self._joint_pub, self._state_pub, self._clock_pub,
+                                      design_id, offset,
+                                      1.0 / clock_rate if clock_rate > 0.0 else 0.0)
 
             def on_phase(sample: Sample) -> None:
                 state = convert.state_msg(sample, design_id, _stamp(offset + sample.time))
@@ -184,7 +206,7 @@ class SimNode(Node):
                 return (should_stop is not None and should_stop()) or not rclpy.ok(
                     context=self.context)
 
-            outcome = run_jump(robot, config, on_sample, on_phase, stop)
+            outcome = run_jump(robot, config, streams.publish, on_phase, stop)
             self._sim_clock = offset + outcome.sim_time
             result = convert.result_msg(outcome, design)
             result.header.stamp = self.get_clock().now().to_msg()
