@@ -18,7 +18,7 @@ from jump_sim_pkg.robot import RobotSpec
 from jump_sim_pkg.stack import Stack
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-REPEAT = 5
+REPEAT = 10
 
 
 def robot() -> RobotSpec:
@@ -74,7 +74,8 @@ def main() -> None:
             node = min(node_walls)
             trip = min(round_trips)
             print(f"sim node, state at 1 kHz sim time:    {node * 1e3:7.1f} ms  ratio {node / bare:.2f}"
-                  f"  ({sim_time / node:.0f}x faster than real time)")
+                  f"  ({sim_time / node:.0f}x faster than real time); median of {REPEAT} "
+                  f"{statistics.median(node_walls) * 1e3:.1f} ms")
             print(f"action round trip from a client:      {trip * 1e3:7.1f} ms  ratio {trip / bare:.2f}")
             latencies = []
             for _ in range(REPEAT):

@@ -583,12 +583,14 @@ class _Runner:
             sim.set_contact_mass(sim.m_leg)
         coarse_from = sim.data.time + FLIGHT_FINE_STOP_TIMES * sim.time_scales.stop
         coarse = False
+        opt = sim.model.opt
+        z, v = sim.com()
         while True:
             if not coarse and sim.data.time >= coarse_from:
                 sim.use_flight_steps(True)
                 coarse = True
-            dt = sim.model.opt.timestep
-            z_prev, v_prev = sim.com()
+            dt = opt.timestep
+            z_prev, v_prev = z, v
             self.step()
             self.flight_steps += coarse
             z, v = sim.com()
@@ -606,8 +608,8 @@ class _Runner:
         """Coarse RK4 steps down from the apex while touchdown is far; then fine Euler again."""
         sim = self.sim
         margin = FLIGHT_FINE_STOP_TIMES * sim.time_scales.stop + sim.flight_dt
-        while (sim.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
-               and sim.time_to_touchdown() > margin):
+        coarse = sim.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
+        while coarse and sim.time_to_touchdown() > margin:
             self.step()
             self.flight_steps += 1
             if sim.ground_force() > 0.0:
