@@ -638,22 +638,30 @@ class _Runner:
         scale = sim.scale
         qvel = sim.data.qvel
         self.descend()
-        while sim.ground_force() <= 0.0:
-            self.step_to_ground()
-        out.t_touchdown = self.seconds()
-        v_land = max(abs(qvel[sim._leg_v]), 1e-12)
-        self.enter(Phase.LANDING)
         if sim.config.landing == Landing.LOCKED:
+            # Locked while still in the air (the fine steps before touchdown, FLIGHT_FINE_STOP_
+            # TIMES, let the lock take over the actuator's hold): the whole robot strikes.
             sim.lock_stroke()
             sim.data.ctrl[sim._push] = 0.0
-        else:
+        while True:
+            t_strike, v_strike = sim.data.time, abs(float(qvel[sim._leg_v]))
+            self.step_to_ground()
+            if sim.ground_force() > 0.0:
+                break
+        # That step began with the foot on the ground (step_to_ground): its forces, computed
+        # from its starting state, are the impact's first, and with a damped contact, whose
+        # damper takes the full striking speed at once, its largest.
+        out.t_touchdown = t_strike * scale.time
+        peak = sim.leg_force()
+        v_land = max(v_strike, 1e-12)
+        self.enter(Phase.LANDING)
+        if sim.config.landing == Landing.BRAKE:
             sim.brake_stroke(BRAKE_GAIN * sim.force / v_land)
         limit = SETTLED_SPEED_FRACTION * self.v_liftoff
         quiet_needed = SETTLED_CONTACT_TIMES * sim.time_scales.contact
         impact_end = sim.data.time + IMPACT_CONTACT_TIMES * max(sim.time_scales.contact,
                                                                  sim.time_scales.stop)
         quiet_since = None
-        peak = 0.0
         while True:
             if sim.data.time < impact_end:
                 self.step()

@@ -10,7 +10,7 @@ from numpy.testing import assert_allclose
 
 from jump_design_pkg import model
 from jump_sim_pkg.jump import (JumpSimulation, Landing, Phase, SimConfig, Status, run_jump)
-from jump_sim_pkg.robot import RobotSpec
+from jump_sim_pkg.robot import CONSTRAINT_IMPEDANCE, RobotSpec
 
 
 def robot_of(design: model.Design) -> RobotSpec:
@@ -70,30 +70,33 @@ def test_leg_load_during_the_stroke_is_force_plus_leg_weight():
 
 
 @pytest.mark.parametrize("landing", [Landing.LOCKED, Landing.BRAKE])
-def test_landing_load_follows_the_stated_stiffness(landing):
-    # A critically damped spring-damper of stiffness K struck by mass m at speed v peaks near
-    # 2 v sqrt(K m) (the damper at first contact): the peak scales with sqrt(K).
+def test_landing_load_is_the_damped_contact_struck_by_the_landing_mass(landing):
+    # A critically damped contact of stiffness K struck by mass m at speed v: its damper takes
+    # the whole speed at first contact, 2 zeta_eff v sqrt(K m), the peak, with MuJoCo's damping
+    # ratio zeta_eff = zeta sqrt(d) (robot.solref_for). Locked: the whole robot strikes; brake:
+    # the leg strikes and the braked body follows it with at most F.
     design = designed(1.0)
     robot = robot_of(design)
-    peaks = []
+    mass = float(design.M if landing == Landing.LOCKED else design.m_l)
     for stiffness in (robot.axial_stiffness, 4.0 * robot.axial_stiffness):
         out = run_jump(dataclasses.replace(robot, axial_stiffness=stiffness),
                        SimConfig(landing=landing, sample_period=0.0))
         assert out.status == Status.OK, out.message
         assert out.contact_stiffness == stiffness
         assert out.t_apex < out.t_touchdown < out.t_settled
-        peaks.append(out.peak_leg_load_landing)
-    v_land = math.sqrt(2.0 * design.constants.g * float(design.h_max))
+        v_land = math.sqrt(2.0 * design.constants.g * out.h_max)  # from the apex, in free fall
+        expected = 2.0 * math.sqrt(CONSTRAINT_IMPEDANCE) * v_land * math.sqrt(stiffness * mass)
+        assert abs(out.peak_leg_load_landing / expected - 1.0) < 0.02, (stiffness, expected)
 
-    def peak_of(mass):
-        return 2.0 * v_land * math.sqrt(robot.axial_stiffness * float(mass))
 
-    if landing == Landing.LOCKED:  # the whole robot strikes as one mass
-        assert abs(peaks[1] / peaks[0] - 2.0) < 0.1
-        assert abs(peaks[0] / peak_of(design.M) - 1.0) < 0.3
-    else:  # the leg strikes; the braked body only partly follows it
-        assert peak_of(design.m_l) * 0.7 < peaks[0] < peak_of(design.M)
-        assert 1.5 < peaks[1] / peaks[0] < 2.1
+@pytest.mark.parametrize("landing", [Landing.LOCKED, Landing.BRAKE])
+def test_landing_load_does_not_depend_on_the_timestep(landing):
+    robot = robot_of(designed(1.0))
+    default = run_jump(robot, SimConfig(landing=landing, sample_period=0.0))
+    fine = run_jump(robot, SimConfig(landing=landing, sample_period=0.0,
+                                     timestep=0.25 * default.timestep))
+    assert fine.steps > 3 * default.steps
+    assert_allclose(fine.peak_leg_load_landing, default.peak_leg_load_landing, rtol=1e-3)
 
 
 def test_phases_come_in_order_and_samples_in_sim_time():
