@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import queue
 import threading
@@ -49,23 +50,35 @@ def _float_param(description: str, low: float, high: float) -> ParameterDescript
 class _StatePublisher:
     """Publishes a run's state samples: JointState, JumpState, and /clock at its own rate.
 
-    The messages go out serialized (jump_sim_pkg.cdr): less than half the cost of publishing
-    message objects. (Publishing from a thread of its own, to overlap MuJoCo's steps, which
-    release the GIL, was tried: handing each sample across made a 1 m run slower, about 95 ms
-    against 52 ms.)
+    The messages go out serialized (jump_sim_pkg.cdr), straight to the publishers' rcl handles:
+    rclpy's Publisher.publish(bytes) is a type check and a handle guard around publish_raw,
+    1.2 of its 1.8 us here, so the handles are held once for the whole run (`with`) instead
+    of once a message. Together less than a third of the cost of publishing message objects.
+    (Publishing from a thread of its own, to overlap MuJoCo's steps, which release the GIL,
+    was tried: handing each sample across made a 1 m run slower, about 95 ms against 52 ms.)
     """
 
     def __init__(self, joint_pub, state_pub, clock_pub, design_id: str, offset: float,
                  clock_period: float) -> None:
+        self._handles = [pub.handle for pub in (joint_pub, state_pub, clock_pub)]
+        self._guard = contextlib.ExitStack()
         # bound once: this runs at every state sample
-        self._publish_joint, self._publish_state = joint_pub.publish, state_pub.publish
-        self._publish_clock = clock_pub.publish
+        self._publish_joint, self._publish_state, self._publish_clock = (
+            handle.publish_raw for handle in self._handles)
         self._encode_state = JumpStateEncoder(design_id, convert.STATE_FIELDS).encode
         self._encode_joint = JointStateEncoder(JOINT_NAMES).encode
         self._encode_clock = ClockEncoder().encode
         self._offset = offset  # [s] sim time of the run's start on /clock
         self._clock_period = clock_period  # [s] of sim time; 0 = with every sample
         self._next_clock = 0.0  # [s] sim time of the next /clock
+
+    def __enter__(self) -> "_StatePublisher":
+        for handle in self._handles:  # not destroyed while in use (rclpy defers it)
+            self._guard.enter_context(handle)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._guard.close()
 
     def publish(self, sample: Sample) -> None:
         """The run's on_sample."""
@@ -206,7 +219,8 @@ class SimNode(Node):
                 return (should_stop is not None and should_stop()) or not rclpy.ok(
                     context=self.context)
 
-            outcome = run_jump(robot, config, streams.publish, on_phase, stop)
+            with streams:
+                outcome = run_jump(robot, config, streams.publish, on_phase, stop)
             self._sim_clock = offset + outcome.sim_time
             result = convert.result_msg(outcome, design)
             result.header.stamp = self.get_clock().now().to_msg()
