@@ -59,34 +59,48 @@ def main() -> None:
           f"{quiet_wall / bare:.2f}  (its flight steps are not capped at 1 ms: fewer of them)")
     print(f"pure core run_jump, Samples at 1 kHz: {core_wall * 1e3:7.1f} ms  ratio "
           f"{core_wall / bare:.2f}")
-    with Stack(log_file=subprocess.DEVNULL):
-        with StackClient("bench_sim") as client:
-            assert client.stack_ready(30.0)
-            node_walls, round_trips = [], []
-            for _ in range(REPEAT):
-                response = client.design(ComputeDesign.Request(jump_rate=0.92, leg_length=1.0,
-                                                               mass_rate=1.9))
-                t0 = time.perf_counter()
-                result = client.simulate(response.design, SimSettings())
-                round_trips.append(time.perf_counter() - t0)
-                assert result.success
-                node_walls.append(result.result.wall_time)
-            node = min(node_walls)
-            trip = min(round_trips)
-            print(f"sim node, state at 1 kHz sim time:    {node * 1e3:7.1f} ms  ratio {node / bare:.2f}"
-                  f"  ({sim_time / node:.0f}x faster than real time); median of {REPEAT} "
-                  f"{statistics.median(node_walls) * 1e3:.1f} ms")
-            print(f"action round trip from a client:      {trip * 1e3:7.1f} ms  ratio {trip / bare:.2f}")
-            latencies = []
-            for _ in range(REPEAT):
-                t0 = time.perf_counter()
-                done = subprocess.run([str(ROOT / "jumpctl"), "jump", "--jump-rate", "0.92",
-                                       "--leg-length", "1", "--mass-rate", "1.9", "--json"],
-                                      capture_output=True)
-                latencies.append(time.perf_counter() - t0)
-                assert done.returncode == 0, done.stderr
-            print(f"./jumpctl jump with the stack up:     median {statistics.median(latencies):.2f} s"
-                  f" (min {min(latencies):.2f} s) over {REPEAT}")
+    for label, publish_rate in (("state at 1 kHz sim time", 1000.0),
+                                ("publish_rate 0 (phases only)", 0.0)):
+        with Stack(params={"sim_node": {"publish_rate": publish_rate}},
+                   log_file=subprocess.DEVNULL):
+            with StackClient("bench_sim") as client:
+                assert client.stack_ready(30.0)
+                node_walls, round_trips = node_runs(client)
+                node, trip = min(node_walls), min(round_trips)
+                print(f"sim node, {label + ':':29s}{node * 1e3:7.1f} ms  ratio {node / bare:.2f}"
+                      f"  ({sim_time / node:.0f}x faster than real time); median of {REPEAT} "
+                      f"{statistics.median(node_walls) * 1e3:.1f} ms")
+                print(f"  action round trip from a client:  {trip * 1e3:7.1f} ms  ratio "
+                      f"{trip / bare:.2f}")
+                if publish_rate > 0.0:
+                    jumpctl_latency()
+
+
+def node_runs(client: StackClient) -> tuple[list[float], list[float]]:
+    """REPEAT jumps through the sim node: its own wall times, and the action round trips."""
+    node_walls, round_trips = [], []
+    for _ in range(REPEAT):
+        response = client.design(ComputeDesign.Request(jump_rate=0.92, leg_length=1.0,
+                                                       mass_rate=1.9))
+        t0 = time.perf_counter()
+        result = client.simulate(response.design, SimSettings())
+        round_trips.append(time.perf_counter() - t0)
+        assert result.success
+        node_walls.append(result.result.wall_time)
+    return node_walls, round_trips
+
+
+def jumpctl_latency() -> None:
+    latencies = []
+    for _ in range(REPEAT):
+        t0 = time.perf_counter()
+        done = subprocess.run([str(ROOT / "jumpctl"), "jump", "--jump-rate", "0.92",
+                               "--leg-length", "1", "--mass-rate", "1.9", "--json"],
+                              capture_output=True)
+        latencies.append(time.perf_counter() - t0)
+        assert done.returncode == 0, done.stderr
+    print(f"./jumpctl jump with the stack up:     median {statistics.median(latencies):.2f} s"
+          f" (min {min(latencies):.2f} s) over {REPEAT}")
 
 
 if __name__ == "__main__":
