@@ -2,13 +2,18 @@
 
 import json
 import math
+import pathlib
+import signal
+import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 from rclpy.task import Future
 
-from jump_design_pkg.client import DesignClient
+from jump_design_pkg.client import RESEND_AFTER, DesignClient
 from jump_design_pkg.design_node import DESIGN_TOPIC
 from jump_design_pkg.qos import LATCHED_DESIGN
 from jump_msgs_defs.msg import Design, DesignConstants
@@ -155,3 +160,22 @@ def test_parameters_are_validated_when_set_at_run_time(design_client):
     assert set_param("e", 6.9e10).successful
     response = design_client.design(request(jump_rate=0.92, leg_length=1.0, mass_rate=1.9))
     assert response.success and response.design.constants.e == 6.9e10
+
+
+def test_a_request_unanswered_for_a_second_is_sent_again():
+    server = subprocess.Popen([sys.executable, str(pathlib.Path(__file__).with_name(
+        "late_first_answer_server.py")), "/test/late_first_answer"])
+    try:
+        with DesignClient("test_resend", service="/test/late_first_answer") as client:
+            assert client.wait_for_service(timeout_sec=20.0)
+            t0 = time.monotonic()
+            response = client.design(request(jump_rate=0.92, leg_length=1.0), timeout_sec=5.0)
+            took = time.monotonic() - t0
+            assert response is not None and response.success
+            # the answer is the resent request's (the server's second), after the first's delay
+            assert response.message == "2"
+            assert RESEND_AFTER <= took < 5.0
+            assert client.design(request(jump_rate=0.92, leg_length=1.0)).message == "3"
+    finally:
+        server.send_signal(signal.SIGINT)
+        server.wait(timeout=10.0)

@@ -152,6 +152,12 @@ def test_killed_sim_node_leaves_a_missing_verdict(start_stack, stack_client):
     stack = start_stack(params={"sim_node": {"real_time_factor": 1.0},
                                 "monitor_node": {"result_timeout": 1.5}})
     assert stack_client.stack_ready(READY)
+    # The monitor learns that a run is under way from its phase events, which are volatile: a
+    # run that starts while the monitor and the sim node are still discovering each other goes
+    # unseen. One whole short jump first, with its verdict, lets discovery finish.
+    warm_up = design(stack_client, l=0.01)
+    assert stack_client.simulate(warm_up, SimSettings()).success
+    assert stack_client.verdict(warm_up.design_id) is not None
     d = design(stack_client, l=1.0)
     stack_client._action.send_goal_async(SimulateJump.Goal(design=d, settings=SimSettings()))
     time.sleep(1.0)  # the run is under way (real time)

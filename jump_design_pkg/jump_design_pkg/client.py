@@ -11,6 +11,7 @@ Two ways to wait, never a callback that spins (see style.md):
 from __future__ import annotations
 
 import threading
+import time
 from typing import Optional
 
 import rclpy
@@ -23,6 +24,8 @@ from rclpy.task import Future
 from jump_msgs_defs.srv import ComputeDesign
 
 from jump_design_pkg.design_node import DESIGN_SERVICE
+
+RESEND_AFTER = 1.0  # a design request still unanswered after this is sent again [s]
 
 
 def wait_for(future: Future, timeout_sec: float) -> bool:
@@ -101,9 +104,26 @@ class DesignClient(RosClient):
 
     def design(self, request: ComputeDesign.Request,
                timeout_sec: float = 5.0) -> Optional[ComputeDesign.Response]:
-        """One service round trip; None when no answer came within timeout_sec."""
+        """One service round trip; None when no answer came within timeout_sec.
+
+        A request without an answer after RESEND_AFTER is sent once more: a server that has
+        only just discovered this client may drop its response (rmw_fastrtps waits 100 ms for
+        the client's response reader to match, then warns "failed to send response
+        (timeout)"). Designing is a pure function, so asking twice is safe; the server then
+        publishes that design twice, under two design ids.
+        """
+        deadline = time.monotonic() + timeout_sec
         future = self._client.call_async(request)
-        if not self.wait(future, timeout_sec):
+        if self.wait(future, min(RESEND_AFTER, timeout_sec)):
+            return future.result()
+        self._client.remove_pending_request(future)
+        left = deadline - time.monotonic()
+        if left <= 0.0:
+            return None
+        self.node.get_logger().warning(
+            f"no answer from {self._client.srv_name} within {RESEND_AFTER:g} s: asking again")
+        future = self._client.call_async(request)
+        if not self.wait(future, left):
             self._client.remove_pending_request(future)
             return None
         return future.result()
