@@ -6,17 +6,15 @@ Answers every request with success = true and the number of requests seen so far
 import sys
 import time
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
+from jump_design_pkg.runtime import run_node
 from jump_msgs_defs.srv import ComputeDesign
 
 FIRST_ANSWER_DELAY = 1.5  # [s], more than DesignClient's RESEND_AFTER
 
 
-def main() -> None:
-    rclpy.init()
+def make_server() -> Node:
     node = Node("late_first_answer_server")
     seen = []
 
@@ -29,14 +27,8 @@ def main() -> None:
         return response
 
     node.create_service(ComputeDesign, sys.argv[1], answer)
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    return node
 
 
 if __name__ == "__main__":
-    main()
+    run_node(make_server)
