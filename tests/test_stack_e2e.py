@@ -5,7 +5,6 @@ import threading
 import time
 
 import pytest
-from numpy.testing import assert_allclose
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from jump_design_pkg import model

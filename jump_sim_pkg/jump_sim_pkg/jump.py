@@ -639,8 +639,9 @@ class _Runner:
         qvel = sim.data.qvel
         self.descend()
         if sim.config.landing == Landing.LOCKED:
-            # Locked while still in the air (the fine steps before touchdown, FLIGHT_FINE_STOP_
-            # TIMES, let the lock take over the actuator's hold): the whole robot strikes.
+            # Locked while still in the air, so that the whole robot strikes as one: the fine
+            # steps left before touchdown (FLIGHT_FINE_STOP_TIMES) let the lock take over from
+            # the actuator's hold against the end stop.
             sim.lock_stroke()
             sim.data.ctrl[sim._push] = 0.0
         while True:

@@ -53,7 +53,8 @@ class _StatePublisher:
     The messages go out serialized (jump_sim_pkg.cdr), straight to the publishers' rcl handles:
     rclpy's Publisher.publish(bytes) is a type check and a handle guard around publish_raw,
     1.2 of its 1.8 us here, so the handles are held once for the whole run (`with`) instead
-    of once a message. Together less than a third of the cost of publishing message objects.
+    of once a message. About 1.1 us a message (encoding 0.4-0.5, publish_raw 0.6) against
+    5-6 us for filling and publishing a message object.
     (Publishing from a thread of its own, to overlap MuJoCo's steps, which release the GIL,
     was tried: handing each sample across made a 1 m run slower, about 95 ms against 52 ms.)
     """
