@@ -52,19 +52,19 @@ class _Layout:
         self.format += code
         self.offset += size
 
-    def constant(self, data: bytes, alignment: int = 4) -> bytes:
-        """Fixed bytes (a string or a count) aligned as their first field is; returns them."""
-        self._align(alignment)
+    def _constant(self, data: bytes) -> bytes:
+        """Fixed bytes led by a uint32 (a string's length, a count), aligned as it; returns them."""
+        self._align(4)
         self.format += f"{len(data)}s"
         self.offset += len(data)
         return data
 
     def string(self, text: str) -> bytes:
         raw = text.encode("utf-8") + b"\0"
-        return self.constant(struct.pack("<I", len(raw)) + raw)
+        return self._constant(struct.pack("<I", len(raw)) + raw)
 
     def count(self, n: int) -> bytes:
-        return self.constant(struct.pack("<I", n))
+        return self._constant(struct.pack("<I", n))
 
     def compile(self) -> struct.Struct:
         return struct.Struct(self.format)
@@ -113,9 +113,8 @@ class JointStateEncoder:
         layout.value("I")  # header.stamp.nanosec
         self._head = (layout.string(frame_id), layout.count(len(names)),
                       *(layout.string(name) for name in names))
-        self._count = struct.pack("<I", len(names))
         for _ in ("position", "velocity", "effort"):
-            layout.constant(self._count)
+            self._count = layout.count(len(names))
             for _ in names:
                 layout.value("d")
         self._struct = layout.compile()
