@@ -8,7 +8,7 @@ import pytest
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from jump_design_pkg import model
-from jump_design_pkg.qos import RELIABLE_EVENTS, SENSOR_STATE
+from jump_design_pkg.qos import PHASE_EVENTS, RELIABLE_EVENTS, SENSOR_STATE
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
@@ -151,12 +151,6 @@ def test_killed_sim_node_leaves_a_missing_verdict(start_stack, stack_client):
     stack = start_stack(params={"sim_node": {"real_time_factor": 1.0},
                                 "monitor_node": {"result_timeout": 1.5}})
     assert stack_client.stack_ready(READY)
-    # The monitor learns that a run is under way from its phase events, which are volatile: a
-    # run that starts while the monitor and the sim node are still discovering each other goes
-    # unseen. One whole short jump first, with its verdict, lets discovery finish.
-    warm_up = design(stack_client, l=0.01)
-    assert stack_client.simulate(warm_up, SimSettings()).success
-    assert stack_client.verdict(warm_up.design_id) is not None
     d = design(stack_client, l=1.0)
     stack_client._action.send_goal_async(SimulateJump.Goal(design=d, settings=SimSettings()))
     time.sleep(1.0)  # the run is under way (real time)
@@ -165,6 +159,31 @@ def test_killed_sim_node_leaves_a_missing_verdict(start_stack, stack_client):
     assert verdict is not None, "the monitor reported nothing"
     assert verdict.missing and not verdict.passed
     assert "MISSING" in verdict.reason
+
+
+def test_a_monitor_started_during_a_run_reports_it_missing_and_not_the_runs_before(
+        start_stack, stack_client):
+    # The monitor learns that a run is under way from the phase events, which the sim node
+    # keeps (transient local) for a monitor that matches it late; a finished run's last phase
+    # event (SETTLED) tells a late monitor not to wait for that run's result.
+    stack = start_stack(nodes=("design_node", "sim_node"),  # a quarter of real time: the
+                        params={"sim_node": {"real_time_factor": 0.25}})  # 1 m jump takes 6 s
+    assert stack_client.wait_for_service(READY)
+    assert stack_client._action.wait_for_server(timeout_sec=READY)
+    earlier = design(stack_client, l=0.01)  # runs to its end with no monitor anywhere
+    assert stack_client.simulate(earlier, SimSettings()).success
+    d = design(stack_client, l=1.0)
+    stack_client._action.send_goal_async(SimulateJump.Goal(design=d, settings=SimSettings()))
+    time.sleep(0.3)  # the run is under way
+    start_stack(nodes=("monitor_node",), params={"monitor_node": {"result_timeout": 1.5}})
+    assert stack_client.wait_for_monitor(READY)
+    time.sleep(0.5)
+    stack.processes["sim_node"].kill()
+    verdict = stack_client.verdict(d.design_id, timeout_sec=15.0)
+    assert verdict is not None and verdict.missing and not verdict.passed, verdict
+    # the earlier run's phase events reached the monitor with this run's: a deadline armed by
+    # them would have fired by now, or within a second
+    assert stack_client.verdict(earlier.design_id, timeout_sec=1.0) is None
 
 
 def test_auto_mode_simulates_every_design(start_stack, stack_client):
@@ -205,7 +224,7 @@ def test_monitor_ignores_phase_events_that_arrive_after_the_result(start_stack, 
     start_stack(nodes=("monitor_node",), params={"monitor_node": {"result_timeout": 0.5}})
     node = stack_client.node
     results = node.create_publisher(JumpResult, "/jump/result", RELIABLE_EVENTS)
-    phases = node.create_publisher(JumpState, "/jump/phase", RELIABLE_EVENTS)
+    phases = node.create_publisher(JumpState, "/jump/phase", PHASE_EVENTS)
     assert stack_client.wait_for_monitor(READY)
     deadline = time.monotonic() + 10.0
     while (results.get_subscription_count() == 0 or phases.get_subscription_count() == 0) \
@@ -216,7 +235,8 @@ def test_monitor_ignores_phase_events_that_arrive_after_the_result(start_stack, 
     results.publish(result)
     verdict = stack_client.verdict("late-phase")
     assert verdict is not None and not verdict.missing  # judged (it fails: an empty design)
-    phases.publish(JumpState(design_id="late-phase", phase=JumpState.PHASE_SETTLED))
+    # a stale event of that run (the two topics are not ordered), from the middle of the run
+    phases.publish(JumpState(design_id="late-phase", phase=JumpState.PHASE_FLIGHT))
     time.sleep(1.5)  # three timeouts: a re-armed deadline would have fired by now
     assert not stack_client.verdict("late-phase", timeout_sec=0.0).missing
     # a new run of the same design (it starts crouched) is watched again

@@ -13,6 +13,12 @@ RELIABLE_EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=50,
                              reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.VOLATILE)
 
+# Phase events: reliable, and the last ones kept (transient local) so that a monitor that
+# matches the sim node late, after a run began, still learns that the run is under way.
+PHASE_EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=50,
+                          reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
 # Verdicts: reliable, and kept (transient local) so that a client whose subscription is matched
 # only after the verdict went out, or that asks later, still receives it.
 KEPT_VERDICTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,

@@ -5,6 +5,8 @@ uint8 PHASE_STROKE = 1     # actuator pushing the body along the stroke, leg on 
 uint8 PHASE_FLIGHT = 2     # caught at the end stop and off the ground
 uint8 PHASE_LANDING = 3    # leg back on the ground, still moving
 uint8 PHASE_SETTLED = 4    # at rest again (or the run stopped at the apex)
+uint8 PHASE_ENDED = 5      # the run stopped before settling (diverged, cancelled, out of
+                           # time, never left the ground): the JumpResult says why
 
 std_msgs/Header header
 string design_id

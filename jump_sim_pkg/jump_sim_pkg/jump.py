@@ -27,6 +27,7 @@ class Phase(enum.IntEnum):
     FLIGHT = 2
     LANDING = 3
     SETTLED = 4
+    ENDED = 5  # stopped before settling: the outcome's status says why
 
 
 class Status(enum.IntEnum):
@@ -394,6 +395,8 @@ def run_jump(robot: RobotSpec, config: SimConfig = SimConfig(),
     except _Diverged as error:
         outcome.status = Status.DIVERGED
         outcome.message = f"simulation diverged during {runner.phase.name.lower()}: {error}"
+    if runner.phase != Phase.SETTLED:  # every run's last phase event says that it is over
+        runner.enter(Phase.ENDED)
     outcome.steps = runner.steps
     outcome.flight_steps = runner.flight_steps
     outcome.sim_time = runner.seconds()

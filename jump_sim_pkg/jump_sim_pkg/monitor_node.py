@@ -11,7 +11,7 @@ from rclpy.node import Node
 
 from jump_design_pkg.convert import design_msg_to_dict
 from jump_design_pkg.design_node import DESIGN_TOPIC
-from jump_design_pkg.qos import KEPT_VERDICTS, LATCHED_DESIGN, RELIABLE_EVENTS
+from jump_design_pkg.qos import KEPT_VERDICTS, LATCHED_DESIGN, PHASE_EVENTS, RELIABLE_EVENTS
 from jump_design_pkg.runtime import run_node
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpResult, JumpState, JumpVerdict
@@ -41,13 +41,14 @@ class MonitorNode(Node):
             description="expect a result for every design heard (sim node in auto mode)"))
         self._designs: "collections.OrderedDict[str, DesignMsg]" = collections.OrderedDict()
         self._deadlines: dict[str, float] = {}  # design id -> monotonic time it is missing
-        # Runs whose result is in: a phase event of theirs that arrives after the result (the
-        # two topics are not ordered) must not re-arm a deadline. A new run starts CROUCHED.
+        # Runs that are over (result heard, or their last phase event, SETTLED or ENDED): a
+        # phase event of theirs that arrives after the result (the two topics are not ordered)
+        # must not re-arm a deadline. A new run starts CROUCHED.
         self._finished: "collections.OrderedDict[str, None]" = collections.OrderedDict()
         self._verdict_pub = self.create_publisher(JumpVerdict, VERDICT_TOPIC, KEPT_VERDICTS)
         self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", RELIABLE_EVENTS)
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, LATCHED_DESIGN)
-        self.create_subscription(JumpState, PHASE_TOPIC, self._on_phase, RELIABLE_EVENTS)
+        self.create_subscription(JumpState, PHASE_TOPIC, self._on_phase, PHASE_EVENTS)
         self.create_subscription(JumpResult, RESULT_TOPIC, self._on_result, RELIABLE_EVENTS)
         self.create_timer(0.1, self._check_missing)
         self.get_logger().info(f"checking {RESULT_TOPIC} against {DESIGN_TOPIC}; "
@@ -70,14 +71,25 @@ class MonitorNode(Node):
     def _on_phase(self, state: JumpState) -> None:
         if state.phase == JumpState.PHASE_CROUCHED:
             self._finished.pop(state.design_id, None)
-        if state.design_id not in self._finished:
+        if state.design_id in self._finished:
+            return
+        if state.phase in (JumpState.PHASE_SETTLED, JumpState.PHASE_ENDED):
+            # The run is over and its result follows at once. This also keeps a monitor that
+            # starts late, and receives the sim node's last phase events (transient local),
+            # from reporting earlier runs, whose results it never heard, as missing.
+            self._finish(state.design_id)
+        else:
             self._arm(state.design_id)  # a run is under way: news re-arms its deadline
 
-    def _on_result(self, result: JumpResult) -> None:
-        self._deadlines.pop(result.design_id, None)
-        self._finished[result.design_id] = None
+    def _finish(self, design_id: str) -> None:
+        """A run of this design is over: no deadline, and its late phase events are ignored."""
+        self._deadlines.pop(design_id, None)
+        self._finished[design_id] = None
         while len(self._finished) > KEPT_DESIGNS:
             self._finished.popitem(last=False)
+
+    def _on_result(self, result: JumpResult) -> None:
+        self._finish(result.design_id)
         design = self._designs.get(result.design_id)
         note = ""
         if design is None:

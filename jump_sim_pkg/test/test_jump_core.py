@@ -120,8 +120,11 @@ def test_too_weak_an_actuator_is_a_no_jump_result():
 
 def test_divergence_is_a_result():
     # a 50 ms step on a 1 m robot whose stops have time constants of ~0.4 ms, undamped
-    out = run_jump(robot_of(designed(1.0)), SimConfig(timestep=0.05, damping_ratio=0.001))
+    phases = []
+    out = run_jump(robot_of(designed(1.0)), SimConfig(timestep=0.05, damping_ratio=0.001),
+                   on_phase=lambda sample: phases.append(sample.phase))
     assert out.status == Status.DIVERGED
+    assert phases[-1] == Phase.ENDED
     assert "mjWARN" in out.message
 
 
@@ -132,9 +135,12 @@ def test_cancel_midway():
         calls.append(1)
         return len(calls) > 3
 
-    out = run_jump(robot_of(designed(0.01)), SimConfig(real_time_factor=0.0), should_stop=stop)
+    phases = []
+    out = run_jump(robot_of(designed(0.01)), SimConfig(real_time_factor=0.0), should_stop=stop,
+                   on_phase=lambda sample: phases.append(sample.phase))
     assert out.status == Status.CANCELLED
     assert out.steps > 0
+    assert phases[0] == Phase.CROUCHED and phases[-1] == Phase.ENDED  # every run says it is over
 
 
 @pytest.mark.parametrize("field, value", [("leg_length", float("nan")), ("force", -1.0),
