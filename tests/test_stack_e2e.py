@@ -166,8 +166,8 @@ def test_a_monitor_started_during_a_run_reports_it_missing_and_not_the_runs_befo
     # The monitor learns that a run is under way from the phase events, which the sim node
     # keeps (transient local) for a monitor that matches it late; a finished run's last phase
     # event (SETTLED) tells a late monitor not to wait for that run's result.
-    stack = start_stack(nodes=("design_node", "sim_node"),  # a quarter of real time: the
-                        params={"sim_node": {"real_time_factor": 0.25}})  # 1 m jump takes 6 s
+    stack = start_stack(nodes=("design_node", "sim_node"),  # a tenth of real time: the
+                        params={"sim_node": {"real_time_factor": 0.1}})  # 1 m jump takes 15 s
     assert stack_client.wait_for_service(READY)
     assert stack_client._action.wait_for_server(timeout_sec=READY)
     earlier = design(stack_client, l=0.01)  # runs to its end with no monitor anywhere
@@ -177,7 +177,9 @@ def test_a_monitor_started_during_a_run_reports_it_missing_and_not_the_runs_befo
     time.sleep(0.3)  # the run is under way
     start_stack(nodes=("monitor_node",), params={"monitor_node": {"result_timeout": 1.5}})
     assert stack_client.wait_for_monitor(READY)
-    time.sleep(0.5)
+    # That is this client's discovery of the monitor; the sim node's, which brings the kept
+    # phase events over, runs on its own: 0.5 s was once too short on a fresh CI machine.
+    time.sleep(3.0)
     stack.processes["sim_node"].kill()
     verdict = stack_client.verdict(d.design_id, timeout_sec=15.0)
     assert verdict is not None and verdict.missing and not verdict.passed, verdict
