@@ -150,6 +150,9 @@ def build_model(robot: RobotSpec, force_scale: float, timestep: float,
     spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
     spec.option.iterations = 100
     spec.option.tolerance = 1e-12
+    # One island (two slide joints in one chain): discovering islands every step is all cost,
+    # 10 % of a step here (bench/), and solving the system whole gives the same result.
+    spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_ISLAND
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 720
 
