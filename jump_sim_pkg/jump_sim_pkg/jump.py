@@ -176,6 +176,15 @@ _WARNING_NAMES = {int(kind): name for name, kind in mujoco.mjtWarning.__members_
                   if name != "mjNWARNING"}
 
 
+def _column_load(ground: float, stroke_force: float, stop_force: float) -> float:
+    """Compressive force in the leg column: the larger of its two ends [any force unit].
+
+    Foot end: the ground's normal force. Top end: what the body presses on it along the
+    stroke, the actuators' force plus the end-stop and lock forces (negative = tension).
+    """
+    return max(ground, stroke_force + stop_force, 0.0)
+
+
 class Cancelled(Exception):
     """Raised inside a run when its should_stop callback answers True."""
 
@@ -238,6 +247,12 @@ class JumpSimulation:
         self.l_acc = float(m.jnt_range[m.joint("stroke").id][1])  # [scaled]
         self.leg_com = float(m.body("leg").ipos[2])  # leg CoM above the foot
         self.body_offset = float(m.body("body").pos[2])  # body CoM above the foot at stroke 0
+        self._body_share = self.m_body / (self.m_body + self.m_leg)  # of the total mass
+        # the CoM above the foot at stroke 0
+        self._com_offset = ((1.0 - self._body_share) * self.leg_com
+                            + self._body_share * self.body_offset)
+        scale = self.scale
+        self._si = (scale.time, scale.length, scale.velocity, scale.force)  # scaled -> SI
         self.force = ScaledRobot.of(robot, config.force_scale).force  # [scaled]
         self.contact_stiffness = robot.axial_stiffness  # [N/m], see robot.solref_for
         self.stop_stiffness = robot.axial_stiffness  # [N/m]
@@ -252,54 +267,46 @@ class JumpSimulation:
     def stroke(self) -> float:
         return float(self.qpos[self._stroke_q])
 
-    def _bodies(self) -> tuple[float, float, float, float, float, float]:
-        """Foot height, stroke and body height, and their velocities [scaled]."""
-        qpos, qvel = self.qpos.tolist(), self.qvel.tolist()
-        z_foot, q = qpos[self._leg_q], qpos[self._stroke_q]
-        v_foot, v_q = qvel[self._leg_v], qvel[self._stroke_v]
-        return z_foot, q, z_foot + self.body_offset + q, v_foot, v_q, v_foot + v_q
-
-    def _com_of(self, z_foot: float, z_body: float, v_foot: float,
-                v_body: float) -> tuple[float, float]:
-        total = self.m_leg + self.m_body
-        return ((self.m_leg * (z_foot + self.leg_com) + self.m_body * z_body) / total,
-                (self.m_leg * v_foot + self.m_body * v_body) / total)
+    def _com_of(self, z_foot: float, q: float, v_foot: float, v_q: float) -> tuple[float, float]:
+        """Centre-of-mass height and velocity [scaled] from the joint coordinates: the
+        mass-weighted mean of the leg's CoM (leg_com above the foot) and the body's
+        (body_offset + q above it)."""
+        return z_foot + self._com_offset + self._body_share * q, v_foot + self._body_share * v_q
 
     def com(self) -> tuple[float, float]:
         """Centre-of-mass height and velocity [scaled], from the joint state and body masses."""
-        z_foot, _, z_body, v_foot, _, v_body = self._bodies()
-        return self._com_of(z_foot, z_body, v_foot, v_body)
+        qpos, qvel = self.qpos.tolist(), self.qvel.tolist()
+        return self._com_of(qpos[self._leg_q], qpos[self._stroke_q], qvel[self._leg_v],
+                            qvel[self._stroke_v])
 
     def ground_force(self) -> float:
         """Normal force of the ground on the foot [scaled]: the constraint force on leg_z."""
         return float(self.qfrc_constraint[self._leg_v])
 
-    def _forces(self) -> tuple[float, float, float]:
-        """Ground normal force, stroke actuator force and leg column compression [scaled].
-
-        The column's compression is the larger of its two ends. Foot end: the ground's normal
-        force. Top end: what the body presses on it along the stroke, actuator forces plus
-        end-stop and lock forces (negative = tension).
-        """
-        constraint, actuator = self.qfrc_constraint.tolist(), self.qfrc_actuator.tolist()
-        ground, stroke = constraint[self._leg_v], actuator[self._stroke_v]
-        return ground, stroke, max(ground, stroke + constraint[self._stroke_v], 0.0)
-
     def leg_force(self) -> float:
-        """Compressive force in the leg column [scaled] (see _forces)."""
-        return self._forces()[2]
+        """Compressive force in the leg column [scaled] (see _column_load)."""
+        constraint = self.qfrc_constraint.tolist()
+        return _column_load(constraint[self._leg_v], float(self.qfrc_actuator[self._stroke_v]),
+                            constraint[self._stroke_v])
 
     def sample(self, phase: Phase) -> Sample:
-        """The current state in SI units."""
-        s = self.scale
-        z_leg, q, z_body, v_leg, v_q, v_body = self._bodies()
-        z_com, v_com = self._com_of(z_leg, z_body, v_leg, v_body)
-        ground, stroke_force, leg_force = self._forces()
-        length, velocity, force = s.length, s.velocity, s.force
-        return Sample(self.data.time * s.time, phase, z_body * length, v_body * velocity,
-                      z_leg * length, v_leg * velocity, q * length, v_q * velocity,
-                      z_com * length, v_com * velocity, ground * force, leg_force * force,
-                      stroke_force * force)
+        """The current state in SI units.
+
+        This runs at every state sample (1 kHz of sim time by default, every dozen steps), so
+        it reads each MjData array once and scales with the factors of `_si`."""
+        qpos, qvel = self.qpos.tolist(), self.qvel.tolist()
+        constraint, actuator = self.qfrc_constraint.tolist(), self.qfrc_actuator.tolist()
+        z_foot, q = qpos[self._leg_q], qpos[self._stroke_q]
+        v_foot, v_q = qvel[self._leg_v], qvel[self._stroke_v]
+        ground, push = constraint[self._leg_v], actuator[self._stroke_v]
+        z_com, v_com = self._com_of(z_foot, q, v_foot, v_q)
+        time_unit, length, velocity, force = self._si
+        return Sample(self.data.time * time_unit, phase,
+                      (z_foot + self.body_offset + q) * length, (v_foot + v_q) * velocity,
+                      z_foot * length, v_foot * velocity, q * length, v_q * velocity,
+                      z_com * length, v_com * velocity, ground * force,
+                      _column_load(ground, push, constraint[self._stroke_v]) * force,
+                      push * force)
 
     def set_contact_mass(self, effective_mass: float) -> None:
         """Re-tune the ground contact so it has stiffness K on the mass that strikes it."""
@@ -410,6 +417,8 @@ class _Runner:
     def __init__(self, sim: JumpSimulation, outcome: JumpOutcome, on_sample, on_phase,
                  should_stop) -> None:
         self.sim = sim
+        # MuJoCo's model, data and options, held for the step loop
+        self._model, self._data, self._opt = sim.model, sim.data, sim.model.opt
         self.out = outcome
         self.on_sample = on_sample
         self.on_phase = on_phase
@@ -445,11 +454,12 @@ class _Runner:
     def step(self, steps: int = 1) -> None:
         """`steps` steps in one C call (which releases the GIL); then the state sample if one
         fell due, and the periodic checks if they did."""
-        mujoco.mj_step(self.sim.model, self.sim.data, nstep=steps)
+        mujoco.mj_step(self._model, self._data, nstep=steps)
         self.steps += steps
-        if self.sim.data.time >= self.next_sample:
+        if self._data.time >= self.next_sample:
             self.next_sample += self.sample_dt
-            self.emit(self.on_sample)
+            if self.on_sample is not None:
+                self.on_sample(self.sim.sample(self.phase))
         if self.steps >= self.next_housekeeping:
             self.housekeeping()
 
@@ -458,8 +468,8 @@ class _Runner:
         step that reaches the next state sample, at least one."""
         chunk = min(most, CHUNK_STEPS)
         if self.next_sample < math.inf:
-            chunk = min(chunk, math.ceil((self.next_sample - self.sim.data.time)
-                                         / self.sim.model.opt.timestep))
+            chunk = min(chunk, math.ceil((self.next_sample - self._data.time)
+                                         / self._opt.timestep))
         return max(chunk, 1)
 
     def advance(self, most: int) -> None:
