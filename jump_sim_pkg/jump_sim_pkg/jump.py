@@ -78,8 +78,11 @@ MAX_STEPS = 5_000_000  # [-]
 # Free flight is stepped with RK4 at a coarse timestep: only gravity acts on the centre of
 # mass there, so its path is a parabola that RK4 follows exactly at any step (Euler's would
 # be off by g dt / v in h_max); the stop's internal motion is all the coarse step blurs (MuJoCo
-# raises its time constant to 2 dt). Steps per sqrt(l/g), capped at one per state sample:
-FLIGHT_STEPS_PER_FALL_TIME = 200.0  # [-]
+# raises its time constant to 2 dt), and the fine steps before touchdown undo that. h_max and
+# both landing loads agree to 6 digits for flight steps from 1 to 6.4 ms at l = 1 m (200 steps
+# per sqrt(l/g) before session 4: 1.6 ms there). Steps per sqrt(l/g), at most one per state
+# sample:
+FLIGHT_STEPS_PER_FALL_TIME = 100.0  # [-]
 # Fine Euler steps after lift-off and before touchdown, in end-stop time constants: the catch
 # rings out before the step coarsens, and the stiff stop settles again before the foot lands.
 FLIGHT_FINE_STOP_TIMES = 40.0  # [-]
@@ -652,9 +655,16 @@ class _Runner:
         qvel = sim.data.qvel
         self.descend()
         if sim.config.landing == Landing.LOCKED:
-            # Locked while still in the air, so that the whole robot strikes as one: the fine
-            # steps left before touchdown (FLIGHT_FINE_STOP_TIMES) let the lock take over from
-            # the actuator's hold against the end stop.
+            # Locked while still in the air, so that the whole robot strikes as one. The coarse
+            # flight steps soften the end stop (MuJoCo holds a constraint's time constant at
+            # >= 2 steps), so the fine steps first let the stiff stop take back that deeper
+            # penetration, for half the fine stretch left before touchdown; locked any sooner,
+            # the lock would hold the stroke against the stop, a preload in the column that
+            # grew with the flight timestep. The other half lets the lock take over from the
+            # actuator's hold.
+            ring_out_end = sim.data.time + 0.5 * FLIGHT_FINE_STOP_TIMES * sim.time_scales.stop
+            while sim.data.time < ring_out_end and sim.time_to_touchdown() > sim.dt:
+                self.step()
             sim.lock_stroke()
             sim.data.ctrl[sim._push] = 0.0
         while True:

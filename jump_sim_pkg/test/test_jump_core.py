@@ -99,6 +99,19 @@ def test_landing_load_does_not_depend_on_the_timestep(landing):
     assert_allclose(fine.peak_leg_load_landing, default.peak_leg_load_landing, rtol=1e-3)
 
 
+@pytest.mark.parametrize("landing", [Landing.LOCKED, Landing.BRAKE])
+def test_landing_does_not_depend_on_the_flight_timestep(landing):
+    # The coarse flight steps soften the end stop; the fine steps before touchdown must undo
+    # that before the landing, or (locked) the lock holds the stroke against the stop.
+    robot = robot_of(designed(1.0))
+    runs = [run_jump(robot, SimConfig(landing=landing, sample_period=0.0,
+                                      flight_timestep=flight_timestep))
+            for flight_timestep in (1e-3, 4e-3)]
+    assert runs[1].flight_steps < 0.3 * runs[0].flight_steps
+    assert_allclose(runs[1].peak_leg_load_landing, runs[0].peak_leg_load_landing, rtol=1e-5)
+    assert_allclose(runs[1].h_max, runs[0].h_max, rtol=1e-12)
+
+
 def test_phases_come_in_order_and_samples_in_sim_time():
     phases, samples = [], []
     out = run_jump(robot_of(designed(0.1)), SimConfig(sample_period=1e-3),
