@@ -62,8 +62,10 @@ SETTLED_SPEED_FRACTION = 1e-4  # [-]
 SETTLED_CONTACT_TIMES = 50.0  # [-]
 # The foot is brought this far below the ground by the step that ends at touchdown [l].
 TOUCHDOWN_DEPTH = 1e-12  # [l]
-# Steps taken in C between state samples while no event is near, at most [-]: bounds the
-# latency of cancelling and of the divergence check.
+# Steps taken in C between state samples while no event is near, at most [-]; also how often
+# the periodic checks run (divergence, cancel, real-time pacing, run limits): every CHUNK_STEPS
+# steps, or every CHUNK_STEPS fine steps' worth of sim time, whichever comes first (a coarse
+# flight step is a hundredth of sqrt(l/g): 256 of them would leave a whole flight unpaced).
 CHUNK_STEPS = 256  # [-]
 # After touchdown every step is watched for the impact's peak load for this long, in
 # time constants of the landing contact; after that, at the end of each chunk of steps.
@@ -429,7 +431,8 @@ class _Runner:
         self.phase = Phase.CROUCHED
         self.steps = 0
         self.flight_steps = 0
-        self.next_housekeeping = 0
+        self.next_housekeeping = 0  # [steps]
+        self.next_housekeeping_time = 0.0  # [scaled sim time]
         s = sim.scale
         self.sample_dt = sim.config.sample_period / s.time if sim.config.sample_period > 0 else math.inf
         self.next_sample = 0.0
@@ -463,7 +466,7 @@ class _Runner:
             self.next_sample += self.sample_dt
             if self.on_sample is not None:
                 self.on_sample(self.sim.sample(self.phase))
-        if self.steps >= self.next_housekeeping:
+        if self.steps >= self.next_housekeeping or self._data.time >= self.next_housekeeping_time:
             self.housekeeping()
 
     def chunk_size(self, most: int) -> int:
@@ -481,6 +484,7 @@ class _Runner:
 
     def housekeeping(self) -> None:
         self.next_housekeeping = self.steps + CHUNK_STEPS
+        self.next_housekeeping_time = self._data.time + CHUNK_STEPS * self.sim.dt
         self.sim.check_finite()
         self.pacer.wait(self.sim.data.time)
         if self.should_stop is not None and time.perf_counter() >= self.next_poll:

@@ -3,6 +3,7 @@
 import dataclasses
 import itertools
 import math
+import time
 
 import mujoco
 import pytest
@@ -123,6 +124,19 @@ def test_phases_come_in_order_and_samples_in_sim_time():
     assert abs((times[-1] - times[0]) / (len(times) - 1) - 1e-3) < 1e-4
     apex = max(s.com_height for s in samples)
     assert apex > samples[0].com_height
+
+
+def test_real_time_factor_holds_every_phase_to_the_wall_clock():
+    # Noise can only slow a run down, so "never ahead of the wall clock" is safe to assert.
+    seen = []
+    start = time.perf_counter()
+    out = run_jump(robot_of(designed(0.1)), SimConfig(real_time_factor=1.0, landing=Landing.NONE,
+                                                      sample_period=1e-2),
+                   on_sample=lambda s: seen.append((time.perf_counter() - start, s.time, s.phase)))
+    assert out.status == Status.OK, out.message
+    assert {phase for _, _, phase in seen} >= {Phase.STROKE, Phase.FLIGHT}
+    lead = max(sim_time - wall for wall, sim_time, _ in seen)
+    assert lead < 0.02, f"a sample {lead:.3f} s ahead of the wall clock"
 
 
 def test_too_weak_an_actuator_is_a_no_jump_result():
