@@ -6,12 +6,14 @@ import time
 
 import pytest
 
+from action_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from jump_design_pkg import model
 from jump_design_pkg.qos import PHASE_EVENTS, RELIABLE_EVENTS, SENSOR_STATE
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
+from rcl_interfaces.srv import GetParameters
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
@@ -145,6 +147,45 @@ def test_cancel_half_way(start_stack, stack_client):
     result = result_future.result().result
     assert result.result.status == JumpResult.STATUS_CANCELLED
     assert result.result.steps > 0
+
+
+def test_goals_queue_in_order_and_the_node_answers_while_they_run(start_stack, stack_client):
+    # Six goals at once (the sim node once had four executor threads, all then waiting on
+    # its one run): they run one after another in the order sent, a queued one can be
+    # cancelled before it starts, and the node serves a parameter request meanwhile.
+    start_stack(params={"sim_node": {"real_time_factor": 1.0, "publish_rate": 100.0}})
+    assert stack_client.stack_ready(READY)
+    d = design(stack_client, l=0.1)  # about 0.4 s of sim time to the apex
+    settings = SimSettings(landing_mode=SimSettings.LANDING_NONE)
+    goals = [stack_client._action.send_goal_async(SimulateJump.Goal(design=d, settings=settings))
+             for _ in range(6)]
+    deadline = time.monotonic() + 10.0
+    while not all(goal.done() for goal in goals) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    handles = [goal.result() for goal in goals]
+    assert all(handle.accepted for handle in handles)
+    results = [handle.get_result_async() for handle in handles]
+    handles[4].cancel_goal_async()
+    parameters = stack_client.node.create_client(GetParameters, "/sim_node/get_parameters")
+    assert parameters.wait_for_service(timeout_sec=10.0)
+    answer = parameters.call_async(GetParameters.Request(names=["publish_rate"]))
+    deadline = time.monotonic() + 10.0
+    while not answer.done() and time.monotonic() < deadline:
+        time.sleep(0.005)
+    assert answer.done() and answer.result().values[0].double_value == 100.0
+    assert not results[0].done(), "the parameter answer waited for the first run"
+    deadline = time.monotonic() + 30.0
+    while not all(result.done() for result in results) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    runs = [result.result().result.result for result in results]
+    assert [run.status for run in runs] == [JumpResult.STATUS_OK] * 4 + [
+        JumpResult.STATUS_CANCELLED, JumpResult.STATUS_OK]
+    assert results[4].result().status == GoalStatus.STATUS_CANCELED
+    jumped = [run for i, run in enumerate(runs) if i != 4]
+    ended = [run.header.stamp.sec + 1e-9 * run.header.stamp.nanosec for run in jumped]
+    # one at a time, in real time: each ended at least its own sim time after the one before
+    gaps = [(b - a, run.sim_time) for a, b, run in zip(ended, ended[1:], jumped[1:])]
+    assert all(gap > 0.9 * sim_time for gap, sim_time in gaps), gaps
 
 
 def test_killed_sim_node_leaves_a_missing_verdict(start_stack, stack_client):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 import queue
 import threading
@@ -12,9 +13,9 @@ import rclpy
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
-from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import MultiThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
@@ -97,8 +98,25 @@ class _StatePublisher:
                                                convert.state_values(sample)))
 
 
+@dataclasses.dataclass
+class _Run:
+    """One queued MuJoCo run: a goal's (with its feedback, cancel check and result future)
+    or auto mode's (none of those)."""
+
+    design: DesignMsg
+    settings: SimSettings
+    feedback: Optional[Callable[[JumpState], None]] = None
+    should_stop: Optional[Callable[[], bool]] = None
+    done: Optional[Future] = None  # gets the JumpResult
+
+
 class SimNode(Node):
-    """Serves the SimulateJump action; optionally simulates every design it hears (auto mode)."""
+    """Serves the SimulateJump action; optionally simulates every design it hears (auto mode).
+
+    MuJoCo runs happen one at a time on a worker thread of their own, in the order they came:
+    no callback ever waits for a run, so goals, cancel requests and parameters are served
+    while one is under way. A goal's execute callback is a coroutine that awaits its run.
+    """
 
     def __init__(self) -> None:
         super().__init__("sim_node")
@@ -133,19 +151,17 @@ class SimNode(Node):
         self._phase_pub = self.create_publisher(JumpState, PHASE_TOPIC, PHASE_EVENTS)
         self._clock_pub = self.create_publisher(Clock, "/clock", SENSOR_STATE)
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RELIABLE_EVENTS)
-        self._run_lock = threading.Lock()  # one MuJoCo run at a time; later goals wait
         self._sim_clock = 0.0  # [s] sim time of all finished runs, so /clock never goes back
 
-        group = ReentrantCallbackGroup()
+        self._runs: "queue.Queue[Optional[_Run]]" = queue.Queue()
+        # wakes the executor when a run is over, so the goal awaiting it resumes
+        self._run_over = self.create_guard_condition(lambda: None)
+        self._worker = threading.Thread(target=self._work, name="mujoco_runs", daemon=True)
+        self._worker.start()
         self._action = ActionServer(self, SimulateJump, ACTION_NAME, self._execute,
                                     goal_callback=lambda _: GoalResponse.ACCEPT,
-                                    cancel_callback=lambda _: CancelResponse.ACCEPT,
-                                    callback_group=group)
-        self._auto_queue: "queue.Queue[Optional[DesignMsg]]" = queue.Queue()
-        self._auto_thread = threading.Thread(target=self._auto_worker, daemon=True)
-        self._auto_thread.start()
-        self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, LATCHED_DESIGN,
-                                 callback_group=group)
+                                    cancel_callback=lambda _: CancelResponse.ACCEPT)
+        self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, LATCHED_DESIGN)
         self.get_logger().info(f"serving {ACTION_NAME}; publishing {STATE_TOPIC}, {PHASE_TOPIC}, "
                                f"{RESULT_TOPIC}, /joint_states, /clock")
 
@@ -158,9 +174,9 @@ class SimNode(Node):
         return SetParametersResult(successful=True)
 
     def shutdown(self) -> None:
-        """Stop the auto-mode worker."""
-        self._auto_queue.put(None)
-        self._auto_thread.join(timeout=5.0)
+        """Stop the worker (a run under way sees the context shut down and cancels)."""
+        self._runs.put(None)
+        self._worker.join(timeout=5.0)
 
     # --- configuration ------------------------------------------------------------------------
 
@@ -190,54 +206,57 @@ class SimNode(Node):
     def simulate(self, design: DesignMsg, settings: SimSettings,
                  feedback: Optional[Callable[[JumpState], None]] = None,
                  should_stop: Optional[Callable[[], bool]] = None) -> JumpResult:
-        """Run one jump and publish its result; every fault becomes a result with a status."""
-        with self._run_lock:
-            try:
-                robot = convert.robot_from_design(design)
-                config = self.config_for(settings)
-                config.check()
-            except ValueError as error:
-                result = JumpResult(design_id=design.design_id, status=Status.REJECTED,
-                                    message=str(error), design=design)
-                result.header.stamp = self.get_clock().now().to_msg()
-                self._result_pub.publish(result)
-                self.get_logger().warning(f"design {design.design_id}: refused: {error}")
-                return result
-            offset = self._sim_clock
-            design_id = design.design_id
-            clock_rate = self.get_parameter("clock_rate").value
-            streams = _StatePublisher(self._joint_pub, self._state_pub, self._clock_pub,
-                                      design_id, offset,
-                                      1.0 / clock_rate if clock_rate > 0.0 else 0.0)
+        """Run one jump and publish its result; every fault becomes a result with a status.
 
-            def on_phase(sample: Sample) -> None:
-                state = convert.state_msg(sample, design_id, _stamp(offset + sample.time))
-                self._phase_pub.publish(state)
-                if feedback is not None:
-                    feedback(state)
-
-            def stop() -> bool:
-                return (should_stop is not None and should_stop()) or not rclpy.ok(
-                    context=self.context)
-
-            with streams:
-                outcome = run_jump(robot, config, streams.publish, on_phase, stop)
-            self._sim_clock = offset + outcome.sim_time
-            result = convert.result_msg(outcome, design)
+        Runs on the worker thread (or, in a script of yours, any one thread at a time)."""
+        try:
+            robot = convert.robot_from_design(design)
+            config = self.config_for(settings)
+            config.check()
+        except ValueError as error:
+            result = JumpResult(design_id=design.design_id, status=Status.REJECTED,
+                                message=str(error), design=design)
             result.header.stamp = self.get_clock().now().to_msg()
             self._result_pub.publish(result)
-            self.get_logger().info(
-                f"design {design_id}: {outcome.status.name} h_max = {outcome.h_max:.6g} m "
-                f"(predicted {design.predicted_h_max:.6g} m), {outcome.steps} steps of "
-                f"{outcome.timestep:.3g} s in {outcome.wall_time:.3f} s wall; {outcome.message}")
+            self.get_logger().warning(f"design {design.design_id}: refused: {error}")
             return result
+        offset = self._sim_clock
+        design_id = design.design_id
+        clock_rate = self.get_parameter("clock_rate").value
+        streams = _StatePublisher(self._joint_pub, self._state_pub, self._clock_pub,
+                                  design_id, offset,
+                                  1.0 / clock_rate if clock_rate > 0.0 else 0.0)
 
-    def _execute(self, goal_handle) -> SimulateJump.Result:
+        def on_phase(sample: Sample) -> None:
+            state = convert.state_msg(sample, design_id, _stamp(offset + sample.time))
+            self._phase_pub.publish(state)
+            if feedback is not None:
+                feedback(state)
+
+        def stop() -> bool:
+            return (should_stop is not None and should_stop()) or not rclpy.ok(
+                context=self.context)
+
+        with streams:
+            outcome = run_jump(robot, config, streams.publish, on_phase, stop)
+        self._sim_clock = offset + outcome.sim_time
+        result = convert.result_msg(outcome, design)
+        result.header.stamp = self.get_clock().now().to_msg()
+        self._result_pub.publish(result)
+        self.get_logger().info(
+            f"design {design_id}: {outcome.status.name} h_max = {outcome.h_max:.6g} m "
+            f"(predicted {design.predicted_h_max:.6g} m), {outcome.steps} steps of "
+            f"{outcome.timestep:.3g} s in {outcome.wall_time:.3f} s wall; {outcome.message}")
+        return result
+
+    async def _execute(self, goal_handle) -> SimulateJump.Result:
         def feedback(state: JumpState) -> None:
             goal_handle.publish_feedback(SimulateJump.Feedback(state=state))
 
-        result = self.simulate(goal_handle.request.design, goal_handle.request.settings,
-                               feedback, lambda: goal_handle.is_cancel_requested)
+        done = Future()
+        self._runs.put(_Run(goal_handle.request.design, goal_handle.request.settings, feedback,
+                            lambda: goal_handle.is_cancel_requested, done))
+        result = await done
         if result.status == Status.CANCELLED and goal_handle.is_cancel_requested:
             goal_handle.canceled()
         elif result.status == Status.OK:
@@ -249,18 +268,29 @@ class SimNode(Node):
 
     def _on_design(self, design: DesignMsg) -> None:
         if self.get_parameter("auto_simulate").value:
-            self._auto_queue.put(design)  # never run a simulation inside a callback
+            self._runs.put(_Run(design, SimSettings()))
 
-    def _auto_worker(self) -> None:
+    def _work(self) -> None:
+        """The worker thread: every queued run, in turn, until shutdown."""
         while True:
-            design = self._auto_queue.get()
-            if design is None or not rclpy.ok(context=self.context):
+            run = self._runs.get()
+            if run is None or not rclpy.ok(context=self.context):
                 return
-            self.simulate(design, SimSettings())
+            try:
+                result = self.simulate(run.design, run.settings, run.feedback, run.should_stop)
+            except Exception as error:  # a bug, not a fault of the run: its goal aborts
+                self.get_logger().error(f"design {run.design.design_id}: run failed: {error!r}")
+                if run.done is not None:
+                    run.done.set_exception(error)
+                    self._run_over.trigger()
+                continue
+            if run.done is not None:
+                run.done.set_result(result)
+                self._run_over.trigger()
 
 
 def main(args=None) -> None:
-    run_node(SimNode, args, make_executor=lambda: MultiThreadedExecutor(num_threads=4),
+    run_node(SimNode, args, make_executor=SingleThreadedExecutor,
              on_exit=lambda node: node.shutdown())
 
 
