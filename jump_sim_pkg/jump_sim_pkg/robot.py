@@ -147,7 +147,11 @@ def build_model(robot: RobotSpec, force_scale: float, timestep: float,
     spec.option.timestep = timestep
     spec.option.gravity = [0.0, 0.0, -1.0]
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
-    spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    # CG: at most three constraints (contact, one stop, the lock), where it meets the tolerance
+    # with fewer operations than Newton, 8 % less a step here. Over the 36 designs of
+    # bench/sim_accuracy.py, both landings, it agreed with Newton to 6e-10 in h_max and e_los,
+    # 1e-6 in the stroke load and 5e-8 in the landing load, with the same step counts.
+    spec.option.solver = mujoco.mjtSolver.mjSOL_CG
     spec.option.iterations = 100
     spec.option.tolerance = 1e-12
     # One island (two slide joints in one chain): discovering islands every step is all cost,
