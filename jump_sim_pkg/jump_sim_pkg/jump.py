@@ -80,10 +80,9 @@ MAX_STEPS = 5_000_000  # [-]
 # Free flight is stepped with RK4 at a coarse timestep: only gravity acts on the centre of
 # mass there, so its path is a parabola that RK4 follows exactly at any step (Euler's would
 # be off by g dt / v in h_max); the stop's internal motion is all the coarse step blurs (MuJoCo
-# raises its time constant to 2 dt), and the fine steps before touchdown undo that. h_max and
-# both landing loads agree to 6 digits for flight steps from 1 to 6.4 ms at l = 1 m (200 steps
-# per sqrt(l/g) before session 4: 1.6 ms there). Steps per sqrt(l/g), at most one per state
-# sample:
+# raises its time constant to 2 dt), and the fine steps before touchdown undo that: h_max and
+# both landing loads agree to 6 digits for flight steps from 1 to 6.4 ms at l = 1 m (this
+# policy: 3.2 ms there). Steps per sqrt(l/g), at most one per state sample:
 FLIGHT_STEPS_PER_FALL_TIME = 100.0  # [-]
 # Fine Euler steps after lift-off and before touchdown, in end-stop time constants: the catch
 # rings out before the step coarsens, and the stiff stop settles again before the foot lands.
