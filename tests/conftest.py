@@ -8,9 +8,21 @@ import pytest
 from jump_sim_pkg.stack import Stack
 
 
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """Keep each phase's report on the test item, for fixtures to see how the test went."""
+    outcome = yield
+    report = outcome.get_result()
+    setattr(item, f"report_{report.when}", report)
+
+
 @pytest.fixture
-def start_stack():
-    """start_stack(nodes, params) starts nodes (each its own process); all stop at teardown."""
+def start_stack(request):
+    """start_stack(nodes, params) starts nodes (each its own process); all stop at teardown.
+
+    When the test failed, the nodes' own logs are printed at teardown (pytest shows them
+    under "Captured stdout teardown"): what the nodes said is often the cause.
+    """
     stacks = []
     logs = []
 
@@ -24,7 +36,11 @@ def start_stack():
     yield start
     for stack in stacks:
         stack.stop()
+    report = getattr(request.node, "report_call", None)
     for log in logs:
+        if report is not None and report.failed:
+            log.seek(0)
+            print(f"--- node log ---\n{log.read().decode(errors='replace')}")
         log.close()
 
 

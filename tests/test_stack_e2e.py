@@ -9,7 +9,7 @@ import pytest
 from action_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from jump_design_pkg import model
-from jump_design_pkg.qos import PHASE_EVENTS, RELIABLE_EVENTS, SENSOR_STATE
+from jump_design_pkg.qos import KEPT_RESULTS, PHASE_EVENTS, RELIABLE_EVENTS, SENSOR_STATE
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
@@ -155,8 +155,21 @@ def test_goals_queue_in_order_and_the_node_answers_while_they_run(start_stack, s
     # cancelled before it starts, and the node serves a parameter request meanwhile.
     start_stack(params={"sim_node": {"real_time_factor": 1.0, "publish_rate": 100.0}})
     assert stack_client.stack_ready(READY)
-    d = design(stack_client, l=0.1)  # about 0.4 s of sim time to the apex
+    d = design(stack_client, l=0.1)  # 0.24 s of sim time to the apex
     settings = SimSettings(landing_mode=SimSettings.LANDING_NONE)
+    parameters = stack_client.node.create_client(GetParameters, "/sim_node/get_parameters")
+    assert parameters.wait_for_service(timeout_sec=10.0)
+
+    def publish_rate(timeout: float):
+        answer = parameters.call_async(GetParameters.Request(names=["publish_rate"]))
+        deadline = time.monotonic() + timeout
+        while not answer.done() and time.monotonic() < deadline:
+            time.sleep(0.005)
+        return answer.result().values[0].double_value if answer.done() else None
+
+    # a first call, unhurried: a server that has only just discovered a client may drop its
+    # answer (README), and this test is about a busy node, not about discovery
+    assert publish_rate(10.0) == 100.0 or publish_rate(10.0) == 100.0
     goals = [stack_client._action.send_goal_async(SimulateJump.Goal(design=d, settings=settings))
              for _ in range(6)]
     deadline = time.monotonic() + 10.0
@@ -166,13 +179,7 @@ def test_goals_queue_in_order_and_the_node_answers_while_they_run(start_stack, s
     assert all(handle.accepted for handle in handles)
     results = [handle.get_result_async() for handle in handles]
     handles[4].cancel_goal_async()
-    parameters = stack_client.node.create_client(GetParameters, "/sim_node/get_parameters")
-    assert parameters.wait_for_service(timeout_sec=10.0)
-    answer = parameters.call_async(GetParameters.Request(names=["publish_rate"]))
-    deadline = time.monotonic() + 10.0
-    while not answer.done() and time.monotonic() < deadline:
-        time.sleep(0.005)
-    assert answer.done() and answer.result().values[0].double_value == 100.0
+    assert publish_rate(10.0) == 100.0
     assert not results[0].done(), "the parameter answer waited for the first run"
     deadline = time.monotonic() + 30.0
     while not all(result.done() for result in results) and time.monotonic() < deadline:
@@ -202,11 +209,12 @@ def test_killed_sim_node_leaves_a_missing_verdict(start_stack, stack_client):
     assert "MISSING" in verdict.reason
 
 
-def test_a_monitor_started_during_a_run_reports_it_missing_and_not_the_runs_before(
+def test_a_monitor_started_during_a_run_reports_it_missing_and_judges_the_runs_before(
         start_stack, stack_client):
     # The monitor learns that a run is under way from the phase events, which the sim node
     # keeps (transient local) for a monitor that matches it late; a finished run's last phase
-    # event (SETTLED) tells a late monitor not to wait for that run's result.
+    # event (SETTLED) tells a late monitor not to wait for that run's result, and its kept
+    # result is judged.
     stack = start_stack(nodes=("design_node", "sim_node"),  # a tenth of real time: the
                         params={"sim_node": {"real_time_factor": 0.1}})  # 1 m jump takes 15 s
     assert stack_client.wait_for_service(READY)
@@ -224,9 +232,10 @@ def test_a_monitor_started_during_a_run_reports_it_missing_and_not_the_runs_befo
     stack.processes["sim_node"].kill()
     verdict = stack_client.verdict(d.design_id, timeout_sec=15.0)
     assert verdict is not None and verdict.missing and not verdict.passed, verdict
-    # the earlier run's phase events reached the monitor with this run's: a deadline armed by
-    # them would have fired by now, or within a second
-    assert stack_client.verdict(earlier.design_id, timeout_sec=1.0) is None
+    # The earlier run's phase events and result reached the monitor with this run's (both
+    # kept): it judged that run from its result, and did not report it missing.
+    kept = stack_client.verdict(earlier.design_id, timeout_sec=5.0)
+    assert kept is not None and kept.passed and not kept.missing, kept
 
 
 def test_auto_mode_simulates_every_design(start_stack, stack_client):
@@ -266,7 +275,7 @@ def test_jumpctl_jump_exit_codes_json_and_render(start_stack, stack_client, tmp_
 def test_monitor_ignores_phase_events_that_arrive_after_the_result(start_stack, stack_client):
     start_stack(nodes=("monitor_node",), params={"monitor_node": {"result_timeout": 0.5}})
     node = stack_client.node
-    results = node.create_publisher(JumpResult, "/jump/result", RELIABLE_EVENTS)
+    results = node.create_publisher(JumpResult, "/jump/result", KEPT_RESULTS)
     phases = node.create_publisher(JumpState, "/jump/phase", PHASE_EVENTS)
     assert stack_client.wait_for_monitor(READY)
     deadline = time.monotonic() + 10.0

@@ -13,8 +13,14 @@ def _reliable(depth: int, durability: DurabilityPolicy) -> QoSProfile:
 # The last design: a monitor or sim that starts late still receives it.
 LATCHED_DESIGN = _reliable(1, DurabilityPolicy.TRANSIENT_LOCAL)
 
-# Results and diagnostics: every one matters, none may be dropped.
+# Diagnostics: every one matters, none may be dropped.
 RELIABLE_EVENTS = _reliable(50, DurabilityPolicy.VOLATILE)
+
+# Results: reliable, and the last ones kept (transient local). A result can go out within
+# milliseconds of a goal (a diverging run, a refused one), before the sim node's writer has
+# matched a monitor that the client already sees: volatile, it was lost, and no verdict came.
+# A monitor that starts late judges the kept results of the runs it missed.
+KEPT_RESULTS = _reliable(50, DurabilityPolicy.TRANSIENT_LOCAL)
 
 # Phase events: reliable, and the last ones kept (transient local) so that a monitor that
 # matches the sim node late, after a run began, still learns that the run is under way.

@@ -11,7 +11,8 @@ from rclpy.node import Node
 
 from jump_design_pkg.convert import design_msg_to_dict
 from jump_design_pkg.design_node import DESIGN_TOPIC
-from jump_design_pkg.qos import KEPT_VERDICTS, LATCHED_DESIGN, PHASE_EVENTS, RELIABLE_EVENTS
+from jump_design_pkg.qos import (KEPT_RESULTS, KEPT_VERDICTS, LATCHED_DESIGN, PHASE_EVENTS,
+                                 RELIABLE_EVENTS)
 from jump_design_pkg.runtime import run_node
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpResult, JumpState, JumpVerdict
@@ -49,7 +50,7 @@ class MonitorNode(Node):
         self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", RELIABLE_EVENTS)
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, LATCHED_DESIGN)
         self.create_subscription(JumpState, PHASE_TOPIC, self._on_phase, PHASE_EVENTS)
-        self.create_subscription(JumpResult, RESULT_TOPIC, self._on_result, RELIABLE_EVENTS)
+        self.create_subscription(JumpResult, RESULT_TOPIC, self._on_result, KEPT_RESULTS)
         self.create_timer(0.1, self._check_missing)
         self.get_logger().info(f"checking {RESULT_TOPIC} against {DESIGN_TOPIC}; "
                                f"verdicts on {VERDICT_TOPIC} and /diagnostics")

@@ -20,7 +20,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from jump_design_pkg.design_node import DESIGN_TOPIC
-from jump_design_pkg.qos import LATCHED_DESIGN, PHASE_EVENTS, RELIABLE_EVENTS, SENSOR_STATE
+from jump_design_pkg.qos import KEPT_RESULTS, LATCHED_DESIGN, PHASE_EVENTS, SENSOR_STATE
 from jump_design_pkg.runtime import run_node
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import Design as DesignMsg
@@ -150,7 +150,7 @@ class SimNode(Node):
         self._state_pub = self.create_publisher(JumpState, STATE_TOPIC, SENSOR_STATE)
         self._phase_pub = self.create_publisher(JumpState, PHASE_TOPIC, PHASE_EVENTS)
         self._clock_pub = self.create_publisher(Clock, "/clock", SENSOR_STATE)
-        self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RELIABLE_EVENTS)
+        self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, KEPT_RESULTS)
         self._sim_clock = 0.0  # [s] sim time of all finished runs, so /clock never goes back
 
         self._runs: "queue.Queue[Optional[_Run]]" = queue.Queue()
