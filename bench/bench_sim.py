@@ -1,6 +1,11 @@
 """One jump at l = 1 m through the sim node against the same MuJoCo model stepped in a bare
 Python loop, in one run; and `./jumpctl jump` latency with the stack up.
 
+State at 1 kHz is measured twice: with nobody subscribed, when the sim node samples the state
+at 1 kHz but publishes none of it (a stream with no reader is skipped), and with one idle
+reader per stream in another process (state_listener.py), when every sample goes out twice
+(JumpState, JointState) and rmw_fastrtps delivers each message to that reader.
+
 The node and the bare loop take turns, one jump each per round, so both meet the same quick
 and slow spells of a shared machine: each line gives the best of REPEAT and the median of
 the per-round ratios. The bare loop repeats the node's own schedule (its Euler and RK4 steps
@@ -10,6 +15,7 @@ and timesteps, from the run's result), so each node setting is compared with its
 import pathlib
 import statistics
 import subprocess
+import sys
 import time
 
 import mujoco
@@ -53,7 +59,7 @@ def bare_loop(steps: int, flight_steps: int, flight_timestep: float) -> float:
 def line(label: str, walls: list[float], bares: list[float], sim_time: float) -> str:
     ratios = [wall / bare for wall, bare in zip(walls, bares)]
     best = min(walls)
-    return (f"{label:34s}{best * 1e3:6.1f} ms, ratio {best / min(bares):.2f} "
+    return (f"{label:36s}{best * 1e3:6.1f} ms, ratio {best / min(bares):.2f} "
             f"(median of rounds {statistics.median(ratios):.2f}), "
             f"{sim_time / best:.0f}x real time (median {sim_time / statistics.median(walls):.0f}x)")
 
@@ -104,13 +110,26 @@ def main() -> None:
     print(f"one jump at l = 1 m, Table II design; best of {REPEAT} in turns with a bare "
           f"Python loop of mj_step over the same steps")
     core_runs()
-    for label, publish_rate in (("sim node, state at 1 kHz:", 1000.0),
-                                ("sim node, publish_rate 0:", 0.0)):
+    for label, publish_rate, listener in (
+            ("sim node, 1 kHz, nobody subscribed:", 1000.0, False),
+            ("  the same, both streams read:", 1000.0, True),
+            ("sim node, publish_rate 0:", 0.0, False)):
         with Stack(params={"sim_node": {"publish_rate": publish_rate}},
                    log_file=subprocess.DEVNULL):
             with StackClient("bench_sim") as client:
                 assert client.stack_ready(30.0)
+                if listener:  # one reader per stream, idle: the delivery cost alone
+                    listening = subprocess.Popen(
+                        [sys.executable, str(ROOT / "bench" / "state_listener.py"), "120"],
+                        stdout=subprocess.PIPE, text=True)
+                    assert listening.stdout.readline().strip() == "subscribed"
+                    time.sleep(3.0)  # the sim node's discovery of it runs on its own
                 run, walls, trips, bares = node_runs(client)
+                if listener:
+                    listening.kill()
+                    listening.wait()
+                    print(line(label, walls, bares, run.sim_time))
+                    continue
                 print(line(label, walls, bares, run.sim_time))
                 print(f"  its schedule: {run.sim_time:.3f} s of sim time in {run.steps} steps, "
                       f"{run.steps - run.flight_steps} Euler of {run.settings.timestep:.3g} s and "

@@ -82,6 +82,33 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
     assert any(kv.key == "h_max_rel_error" for kv in diagnostics[-1].status[0].values)
 
 
+def test_a_stream_subscribed_during_a_run_is_published_from_then_on(start_stack, stack_client):
+    # A stream with no reader is not published (sim_node._StatePublisher); a reader that
+    # comes during a run must start receiving within that run.
+    start_stack(params={"sim_node": {"real_time_factor": 0.5}})  # a 1 m jump takes 3 s
+    assert stack_client.stack_ready(READY)
+    d = design(stack_client, l=1.0)
+    goal = stack_client._action.send_goal_async(SimulateJump.Goal(design=d,
+                                                                  settings=SimSettings()))
+    time.sleep(1.0)  # the run is under way, nobody reads its state
+    states = []
+    stack_client.node.create_subscription(JumpState, "/jump/state", states.append,
+                                          SENSOR_STATE)
+    deadline = time.monotonic() + 10.0
+    while not goal.done() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    ended = goal.result().get_result_async()
+    deadline = time.monotonic() + 30.0
+    while not ended.done() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    result = ended.result().result
+    assert result.success, result.message
+    ours = [s for s in states if s.design_id == d.design_id]
+    assert len(ours) > 100, len(ours)  # 1 kHz of sim time, at half of real time
+    last = ours[-1].header.stamp.sec + 1e-9 * ours[-1].header.stamp.nanosec
+    assert ours[-1].phase >= JumpState.PHASE_LANDING and last > 1.0
+
+
 def test_weak_actuator_fails_the_verdict_and_matches_its_own_force(start_stack, stack_client):
     start_stack()
     assert stack_client.stack_ready(READY)

@@ -58,11 +58,21 @@ class _StatePublisher:
     5-6 us for filling and publishing a message object.
     (Publishing from a thread of its own, to overlap MuJoCo's steps, which release the GIL,
     was tried: handing each sample across made a 1 m run slower, about 95 ms against 52 ms.)
+
+    A stream nobody subscribes to is not encoded or published: each publisher's matched
+    subscriptions are counted every READER_CHECK_SAMPLES samples. A message delivered to a
+    reader in another process costs rmw_fastrtps about 3 us (shared memory) to 4 us (UDP)
+    more than one that goes nowhere (bench/), the encoding 0.5 us.
     """
+
+    READER_CHECK_SAMPLES = 50  # [samples]: a reader matched mid-run waits at most this long
 
     def __init__(self, joint_pub, state_pub, clock_pub, design_id: str, offset: float,
                  clock_period: float) -> None:
-        self._handles = [pub.handle for pub in (joint_pub, state_pub, clock_pub)]
+        self._publishers = (joint_pub, state_pub, clock_pub)
+        self._handles = [pub.handle for pub in self._publishers]
+        self._read = (True, True, True)  # which streams have readers (counted, see above)
+        self._until_check = 0  # samples until the next count
         self._guard = contextlib.ExitStack()
         # bound once: this runs at every state sample
         self._publish_joint, self._publish_state, self._publish_clock = (
@@ -84,18 +94,26 @@ class _StatePublisher:
 
     def publish(self, sample: Sample) -> None:
         """The run's on_sample."""
+        self._until_check -= 1
+        if self._until_check <= 0:
+            self._until_check = self.READER_CHECK_SAMPLES
+            self._read = tuple(pub.get_subscription_count() > 0 for pub in self._publishers)
+        joint_read, state_read, clock_read = self._read
         sec, nanosec = split_stamp(self._offset + sample.time)
         if sample.time >= self._next_clock:  # on a grid of clock periods in sim time
             if self._clock_period > 0.0:
                 self._next_clock = (math.floor(sample.time / self._clock_period) + 1.0) \
                     * self._clock_period
-            self._publish_clock(self._encode_clock(sec, nanosec))
-        self._publish_joint(self._encode_joint(
-            sec, nanosec, (sample.leg_height, sample.stroke),
-            (sample.leg_velocity, sample.stroke_velocity),
-            (sample.ground_force, sample.actuator_force)))
-        self._publish_state(self._encode_state(sec, nanosec, sample.phase,
-                                               convert.state_values(sample)))
+            if clock_read:
+                self._publish_clock(self._encode_clock(sec, nanosec))
+        if joint_read:
+            self._publish_joint(self._encode_joint(
+                sec, nanosec, (sample.leg_height, sample.stroke),
+                (sample.leg_velocity, sample.stroke_velocity),
+                (sample.ground_force, sample.actuator_force)))
+        if state_read:
+            self._publish_state(self._encode_state(sec, nanosec, sample.phase,
+                                                   convert.state_values(sample)))
 
 
 @dataclasses.dataclass
