@@ -66,13 +66,20 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
         assert list(joint.effort) == [state.ground_force, state.actuator_force]
         assert joint.velocity[0] == state.leg_velocity
         assert abs(state.com_height) < 10.0 and state.phase <= JumpState.PHASE_SETTLED
-    # /clock: sim time, never backwards, at the default 100 Hz (states at 1 kHz; best effort,
-    # so a Python subscriber may miss some of those, and counting them proves nothing)
+    # /clock: sim time, never backwards, on the default 100 Hz grid. It is best effort, and a
+    # Python subscriber of three streams from a run 30x faster than real time misses some
+    # ticks (the mean spacing once read 12 ms), so: every gap is a whole number of 10 ms
+    # periods, within a step (a tick goes with the first state sample on or after its grid
+    # time, and a sample with the first step that reaches it: up to one 1 ms flight step
+    # late), and the shortest is one period.
     ticks = [c.clock.sec + 1e-9 * c.clock.nanosec for c in clocks]
     assert len(ticks) > 10 and all(b > a for a, b in zip(ticks, ticks[1:]))
     run_ticks = [t for t in ticks if stamps[0] <= t <= stamps[-1]]
-    spacing = (run_ticks[-1] - run_ticks[0]) / (len(run_ticks) - 1)
-    assert abs(spacing - 0.01) < 0.002, spacing
+    gaps = [b - a for a, b in zip(run_ticks, run_ticks[1:])]
+    periods = [round(gap / 0.01) for gap in gaps]
+    off = [(gap, n) for gap, n in zip(gaps, periods) if n < 1 or abs(gap - 0.01 * n) > 1.1e-3]
+    assert not off, off
+    assert min(periods) == 1, gaps
     deadline = time.monotonic() + 5.0
     while not diagnostics and time.monotonic() < deadline:
         time.sleep(0.05)
