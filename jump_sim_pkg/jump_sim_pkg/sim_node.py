@@ -36,6 +36,12 @@ STATE_TOPIC = "/jump/state"
 PHASE_TOPIC = "/jump/phase"
 RESULT_TOPIC = "/jump/result"
 JOINT_NAMES = ("leg_z", "stroke")  # the MuJoCo joints, in /joint_states order
+# How long the action server keeps a finished goal's result for a client to fetch [s]. rclpy's
+# 900 s kept every goal of a sweep, and each goal cost the server more than the one before
+# (bench/bench_goals.py, 300 goals of 80 ms: 7 ms beyond the run at first, 14 ms for a new
+# client after them; kept 10 s, 9.9 ms; kept 5 s, 6.9 ms throughout). Clients ask for the
+# result as soon as the goal is accepted; every result is also kept on RESULT_TOPIC.
+RESULT_KEPT_FOR = 5.0  # [s]
 
 
 def _stamp(seconds: float) -> Time:
@@ -178,7 +184,8 @@ class SimNode(Node):
         self._worker.start()
         self._action = ActionServer(self, SimulateJump, ACTION_NAME, self._execute,
                                     goal_callback=lambda _: GoalResponse.ACCEPT,
-                                    cancel_callback=lambda _: CancelResponse.ACCEPT)
+                                    cancel_callback=lambda _: CancelResponse.ACCEPT,
+                                    result_timeout=RESULT_KEPT_FOR)
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, LATCHED_DESIGN)
         self.get_logger().info(f"serving {ACTION_NAME}; publishing {STATE_TOPIC}, {PHASE_TOPIC}, "
                                f"{RESULT_TOPIC}, /joint_states, /clock")
