@@ -461,11 +461,12 @@ class _Runner:
         fell due, and the periodic checks if they did."""
         mujoco.mj_step(self._model, self._data, nstep=steps)
         self.steps += steps
-        if self._data.time >= self.next_sample:
+        now = self._data.time
+        if now >= self.next_sample:
             self.next_sample += self.sample_dt
             if self.on_sample is not None:
                 self.on_sample(self.sim.sample(self.phase))
-        if self.steps >= self.next_housekeeping or self._data.time >= self.next_housekeeping_time:
+        if self.steps >= self.next_housekeeping or now >= self.next_housekeeping_time:
             self.housekeeping()
 
     def chunk_size(self, most: int) -> int:

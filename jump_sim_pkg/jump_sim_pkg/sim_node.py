@@ -77,7 +77,7 @@ class _StatePublisher:
                  clock_period: float) -> None:
         self._publishers = (joint_pub, state_pub, clock_pub)
         self._handles = [pub.handle for pub in self._publishers]
-        self._read = (True, True, True)  # which streams have readers (counted, see above)
+        self._read = (True, True, True)  # which streams have readers: counted at once
         self._until_check = 0  # samples until the next count
         self._guard = contextlib.ExitStack()
         # bound once: this runs at every state sample
@@ -301,16 +301,17 @@ class SimNode(Node):
             run = self._runs.get()
             if run is None or not rclpy.ok(context=self.context):
                 return
+            error = None
             try:
                 result = self.simulate(run.design, run.settings, run.feedback, run.should_stop)
-            except Exception as error:  # a bug, not a fault of the run: its goal aborts
-                self.get_logger().error(f"design {run.design.design_id}: run failed: {error!r}")
-                if run.done is not None:
-                    run.done.set_exception(error)
-                    self._run_over.trigger()
-                continue
+            except Exception as bug:  # not a fault of the run (those are results): goal aborts
+                self.get_logger().error(f"design {run.design.design_id}: run failed: {bug!r}")
+                error = bug
             if run.done is not None:
-                run.done.set_result(result)
+                if error is None:
+                    run.done.set_result(result)
+                else:
+                    run.done.set_exception(error)
                 self._run_over.trigger()
 
 
