@@ -42,6 +42,10 @@ JOINT_NAMES = ("leg_z", "stroke")  # the MuJoCo joints, in /joint_states order
 # client after them; kept 10 s, 9.9 ms; kept 5 s, 6.9 ms throughout). Clients ask for the
 # result as soon as the goal is accepted; every result is also kept on RESULT_TOPIC.
 RESULT_KEPT_FOR = 5.0  # [s]
+# State samples held and published together when a run is not paced (real_time_factor 0),
+# see _StatePublisher: 16 ms of sim time at 1 kHz, under 1 ms of wall time. Paced, each
+# sample goes out at once.
+STATE_BATCH = 16  # [samples]
 
 
 def _stamp(seconds: float) -> Time:
@@ -68,21 +72,25 @@ class _StatePublisher:
     A stream nobody subscribes to is not encoded or published: each publisher's matched
     subscriptions are counted every READER_CHECK_SAMPLES samples. A message delivered to a
     reader in another process costs rmw_fastrtps about 3 us (shared memory) to 4 us (UDP)
-    more than one that goes nowhere (bench/), the encoding 0.5 us.
+    more than one that goes nowhere (bench/), and twice that between MuJoCo's steps, whose
+    work pushes the middleware's out of the CPU caches. So the encoded messages are held and
+    published `batch` samples at a time, topic by topic (a 1 m run with both streams read:
+    62 ms one by one, 43 ms in 16s), and at every flush(): before each phase event, and at
+    the end of the run. Each topic's messages keep their order.
     """
 
     READER_CHECK_SAMPLES = 50  # [samples]: a reader matched mid-run waits at most this long
 
     def __init__(self, joint_pub, state_pub, clock_pub, design_id: str, offset: float,
-                 clock_period: float) -> None:
+                 clock_period: float, batch: int) -> None:
         self._publishers = (joint_pub, state_pub, clock_pub)
         self._handles = [pub.handle for pub in self._publishers]
         self._read = (True, True, True)  # which streams have readers: counted at once
         self._until_check = 0  # samples until the next count
         self._guard = contextlib.ExitStack()
-        # bound once: this runs at every state sample
-        self._publish_joint, self._publish_state, self._publish_clock = (
-            handle.publish_raw for handle in self._handles)
+        self._held: tuple[list[bytes], list[bytes], list[bytes]] = ([], [], [])
+        self._batch = batch  # [samples] held before they are published; 1 = at once
+        self._samples_held = 0
         self._encode_state = JumpStateEncoder(design_id, convert.STATE_FIELDS).encode
         self._encode_joint = JointStateEncoder(JOINT_NAMES).encode
         self._encode_clock = ClockEncoder().encode
@@ -96,6 +104,7 @@ class _StatePublisher:
         return self
 
     def __exit__(self, *exc) -> None:
+        self.flush()
         self._guard.close()
 
     def publish(self, sample: Sample) -> None:
@@ -105,21 +114,34 @@ class _StatePublisher:
             self._until_check = self.READER_CHECK_SAMPLES
             self._read = tuple(pub.get_subscription_count() > 0 for pub in self._publishers)
         joint_read, state_read, clock_read = self._read
+        joints, states, clocks = self._held
         sec, nanosec = split_stamp(self._offset + sample.time)
         if sample.time >= self._next_clock:  # on a grid of clock periods in sim time
             if self._clock_period > 0.0:
                 self._next_clock = (math.floor(sample.time / self._clock_period) + 1.0) \
                     * self._clock_period
             if clock_read:
-                self._publish_clock(self._encode_clock(sec, nanosec))
+                clocks.append(self._encode_clock(sec, nanosec))
         if joint_read:
-            self._publish_joint(self._encode_joint(
+            joints.append(self._encode_joint(
                 sec, nanosec, (sample.leg_height, sample.stroke),
                 (sample.leg_velocity, sample.stroke_velocity),
                 (sample.ground_force, sample.actuator_force)))
         if state_read:
-            self._publish_state(self._encode_state(sec, nanosec, sample.phase,
-                                                   convert.state_values(sample)))
+            states.append(self._encode_state(sec, nanosec, sample.phase,
+                                             convert.state_values(sample)))
+        self._samples_held += 1
+        if self._samples_held >= self._batch:
+            self.flush()
+
+    def flush(self) -> None:
+        """Publish every message held, topic by topic, in order."""
+        for handle, held in zip(self._handles, self._held):
+            publish_raw = handle.publish_raw
+            for data in held:
+                publish_raw(data)
+            held.clear()
+        self._samples_held = 0
 
 
 @dataclasses.dataclass
@@ -250,9 +272,11 @@ class SimNode(Node):
         clock_rate = self.get_parameter("clock_rate").value
         streams = _StatePublisher(self._joint_pub, self._state_pub, self._clock_pub,
                                   design_id, offset,
-                                  1.0 / clock_rate if clock_rate > 0.0 else 0.0)
+                                  1.0 / clock_rate if clock_rate > 0.0 else 0.0,
+                                  STATE_BATCH if config.real_time_factor == 0.0 else 1)
 
         def on_phase(sample: Sample) -> None:
+            streams.flush()  # the samples before a phase event go out before it
             state = convert.state_msg(sample, design_id, _stamp(offset + sample.time))
             self._phase_pub.publish(state)
             if feedback is not None:
