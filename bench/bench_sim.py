@@ -20,7 +20,7 @@ import time
 
 import mujoco
 
-import common  # noqa: F401  (domain and discovery range)
+from common import robot_of  # (and the domain and discovery range)
 from jump_design_pkg import model
 from jump_msgs_defs.msg import JumpResult, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
@@ -35,10 +35,8 @@ REQUEST = dict(jump_rate=0.92, leg_length=1.0, mass_rate=1.9)
 
 
 def robot() -> RobotSpec:
-    d = model.solve_design(REQUEST["leg_length"], jump_rate=REQUEST["jump_rate"],
-                           mass_rate=REQUEST["mass_rate"])[0]
-    return RobotSpec(float(d.l), float(d.l_acc), float(d.d), float(d.m_b), float(d.m_l),
-                     float(d.F), float(d.k_leg), d.constants.g)
+    return robot_of(model.solve_design(REQUEST["leg_length"], jump_rate=REQUEST["jump_rate"],
+                                       mass_rate=REQUEST["mass_rate"])[0])
 
 
 def bare_loop(steps: int, flight_steps: int, flight_timestep: float) -> float:

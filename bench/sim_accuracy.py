@@ -1,23 +1,18 @@
 """The simulated h_max against the prediction (21) over the design range, as in the closing
 notes: l from 1 cm to 2 m, m_hat 0.2 / 1.9 / 20, J_hat 0.05 / 0.92 / 3 (landing not simulated),
-with each run's MuJoCo steps and wall time. `--landing` runs the braked landing as well."""
+and the MuJoCo steps and wall time of all runs together. `--landing` runs the braked landing
+as well."""
 
 import argparse
 import time
 
+from common import robot_of
 from jump_design_pkg import model
-from jump_sim_pkg.jump import Landing, SimConfig, run_jump
-from jump_sim_pkg.robot import RobotSpec
+from jump_sim_pkg.jump import Landing, SimConfig, Status, run_jump
 
 LEG_LENGTHS = (0.01, 0.1, 1.0, 2.0)  # [m]
 MASS_RATES = (0.2, 1.9, 20.0)  # [-]
 JUMP_RATES = (0.05, 0.92, 3.0)  # [-]
-
-
-def robot_of(design: model.Design) -> RobotSpec:
-    return RobotSpec(float(design.l), float(design.l_acc), float(design.d), float(design.m_b),
-                     float(design.m_l), float(design.F), float(design.k_leg),
-                     design.constants.g)
 
 
 def main() -> None:
@@ -36,7 +31,7 @@ def main() -> None:
             for m_hat in MASS_RATES:
                 design = model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat)[0]
                 out = run_jump(robot_of(design), config)
-                if out.message and out.status != 0:
+                if out.status != Status.OK:
                     errors.append(out.status.name)
                     continue
                 error = 100.0 * (out.h_max / float(design.h_max) - 1.0)

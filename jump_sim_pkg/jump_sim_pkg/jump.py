@@ -257,7 +257,8 @@ class JumpSimulation:
                             + self._body_share * self.body_offset)
         scale = self.scale
         self._si = (scale.time, scale.length, scale.velocity, scale.force)  # scaled -> SI
-        self.force = ScaledRobot.of(robot, config.force_scale).force  # [scaled]
+        self.scaled = ScaledRobot.of(robot, config.force_scale)
+        self.force = self.scaled.force  # [scaled]
         self.contact_stiffness = robot.axial_stiffness  # [N/m], see robot.solref_for
         self.stop_stiffness = robot.axial_stiffness  # [N/m]
         # MjData's arrays, resolved once (each attribute access builds a new numpy view)
@@ -551,8 +552,7 @@ class _Runner:
         qpos, qvel = sim.qpos, sim.qvel
         peak = 0.0
         # Relative acceleration of the stroke is at most F over the reduced mass (+ g margin).
-        reduced = sim.m_body * sim.m_leg / (sim.m_body + sim.m_leg)
-        accel = sim.force / reduced + 1.0
+        accel = sim.force / sim.scaled.reduced_mass + 1.0
         while True:
             # Chunks in C while the stop is surely out of reach (half the distance left, at the
             # largest possible acceleration); the last steps before the catch one by one.
@@ -603,7 +603,7 @@ class _Runner:
             sim.set_contact_mass(sim.m_leg)
         coarse_from = sim.data.time + FLIGHT_FINE_STOP_TIMES * sim.time_scales.stop
         coarse = False
-        opt = sim.model.opt
+        opt = self._opt
         z, v = sim.com()
         while True:
             if not coarse and sim.data.time >= coarse_from:

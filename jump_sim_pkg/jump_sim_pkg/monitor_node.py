@@ -77,7 +77,8 @@ class MonitorNode(Node):
         if state.phase in (JumpState.PHASE_SETTLED, JumpState.PHASE_ENDED):
             # The run is over and its result follows at once. This also keeps a monitor that
             # starts late, and receives the sim node's last phase events (transient local),
-            # from reporting earlier runs, whose results it never heard, as missing.
+            # from reporting earlier runs as missing whose results it does not receive (only
+            # the last 50 are kept, qos.KEPT_RESULTS).
             self._finish(state.design_id)
         else:
             self._arm(state.design_id)  # a run is under way: news re-arms its deadline
