@@ -1,10 +1,11 @@
 """One jump at l = 1 m through the sim node against the same MuJoCo model stepped in a bare
 Python loop, in one run; and `./jumpctl jump` latency with the stack up.
 
-State at 1 kHz is measured twice: with nobody subscribed, when the sim node samples the state
-at 1 kHz but publishes none of it (a stream with no reader is skipped), and with one idle
-reader per stream in another process (state_listener.py), when every sample goes out twice
-(JumpState, JointState) and rmw_fastrtps delivers each message to that reader.
+State at 1 kHz is measured three ways: with nobody subscribed, when the sim node samples the
+state at 1 kHz but publishes none of it (a stream with no reader is skipped); with one idle
+reader of /jump/state in another process (state_listener.py), when every sample goes out once
+and rmw_fastrtps delivers it; and with one idle reader of each stream, when every sample goes
+out twice (JumpState, JointState).
 
 The node and the bare loop take turns, one jump each per round, so both meet the same quick
 and slow spells of a shared machine: each line gives the best of REPEAT and the median of
@@ -108,22 +109,23 @@ def main() -> None:
     print(f"one jump at l = 1 m, Table II design; best of {REPEAT} in turns with a bare "
           f"Python loop of mj_step over the same steps")
     core_runs()
-    for label, publish_rate, listener in (
-            ("sim node, 1 kHz, nobody subscribed:", 1000.0, False),
-            ("  the same, both streams read:", 1000.0, True),
-            ("sim node, publish_rate 0:", 0.0, False)):
+    for label, publish_rate, read in (
+            ("sim node, 1 kHz, nobody subscribed:", 1000.0, ()),
+            ("  the same, /jump/state read:", 1000.0, ("/jump/state",)),
+            ("  the same, both streams read:", 1000.0, ("/jump/state", "/joint_states")),
+            ("sim node, publish_rate 0:", 0.0, ())):
         with Stack(params={"sim_node": {"publish_rate": publish_rate}},
                    log_file=subprocess.DEVNULL):
             with StackClient("bench_sim") as client:
                 assert client.stack_ready(30.0)
-                if listener:  # one reader per stream, idle: the delivery cost alone
+                if read:  # one reader per stream read, idle: the delivery cost alone
                     listening = subprocess.Popen(
-                        [sys.executable, str(ROOT / "bench" / "state_listener.py"), "120"],
+                        [sys.executable, str(ROOT / "bench" / "state_listener.py"), "120", *read],
                         stdout=subprocess.PIPE, text=True)
                     assert listening.stdout.readline().strip() == "subscribed"
                     time.sleep(3.0)  # the sim node's discovery of it runs on its own
                 run, walls, trips, bares = node_runs(client)
-                if listener:
+                if read:
                     listening.kill()
                     listening.wait()
                     print(line(label, walls, bares, run.sim_time))
