@@ -436,7 +436,11 @@ class _Runner:
         s = sim.scale
         self.sample_dt = sim.config.sample_period / s.time if sim.config.sample_period > 0 else math.inf
         self.next_sample = 0.0
+        # Paced runs wait for the wall clock at each sample and phase event, not only at the
+        # periodic checks: those come every ~20 ms of sim time, and a reader of depth 5 lost
+        # most of each burst of samples in between (a Python subscriber got 43 % at 1 kHz).
         self.pacer = _Pacer(sim.config.real_time_factor, s.time)
+        self.paced = sim.config.real_time_factor > 0.0
         self.next_poll = time.perf_counter()
         ts = sim.time_scales
         self.settle_time = SETTLE_CONTACT_TIMES * ts.contact
@@ -466,6 +470,8 @@ class _Runner:
         if now >= self.next_sample:
             self.next_sample += self.sample_dt
             if self.on_sample is not None:
+                if self.paced:  # no sample before its wall-clock time
+                    self.pacer.wait(now)
                 self.on_sample(self.sim.sample(self.phase))
         if self.steps >= self.next_housekeeping or now >= self.next_housekeeping_time:
             self.housekeeping()
@@ -501,6 +507,8 @@ class _Runner:
 
     def enter(self, phase: Phase) -> None:
         self.phase = phase
+        if self.paced:
+            self.pacer.wait(self._data.time)
         self.emit(self.on_phase)
 
     def seconds(self) -> float:

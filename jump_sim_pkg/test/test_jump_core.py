@@ -126,17 +126,23 @@ def test_phases_come_in_order_and_samples_in_sim_time():
     assert apex > samples[0].com_height
 
 
-def test_real_time_factor_holds_every_phase_to_the_wall_clock():
-    # Noise can only slow a run down, so "never ahead of the wall clock" is safe to assert.
-    seen = []
-    start = time.perf_counter()
+def test_real_time_factor_holds_every_sample_and_phase_to_the_wall_clock():
+    # Noise can only slow a run down, so "never ahead of the wall clock" is safe to assert: each
+    # sample and phase event waits for its own wall-clock time (at 1 kHz, not only at the
+    # periodic checks, which left bursts of samples about 3 ms ahead at this robot's steps).
+    seen, start = [], []
+
+    def note(sample):
+        seen.append((time.perf_counter() - start[0], sample.time, sample.phase))
+
     out = run_jump(robot_of(designed(0.1)), SimConfig(real_time_factor=1.0, landing=Landing.NONE,
-                                                      sample_period=1e-2),
-                   on_sample=lambda s: seen.append((time.perf_counter() - start, s.time, s.phase)))
+                                                      sample_period=1e-3),
+                   on_sample=note, on_phase=note,
+                   on_start=lambda sim: start.append(time.perf_counter()))  # model built
     assert out.status == Status.OK, out.message
     assert {phase for _, _, phase in seen} >= {Phase.STROKE, Phase.FLIGHT}
     lead = max(sim_time - wall for wall, sim_time, _ in seen)
-    assert lead < 0.02, f"a sample {lead:.3f} s ahead of the wall clock"
+    assert lead < 1e-4, f"a sample {lead * 1e3:.2f} ms ahead of the wall clock"
 
 
 def test_too_weak_an_actuator_is_a_no_jump_result():
