@@ -77,6 +77,10 @@ class _StatePublisher:
     published `batch` samples at a time, topic by topic (a 1 m run with both streams read:
     62 ms one by one, 43 ms in 16s), and at every flush(): before each phase event, and at
     the end of the run. Each topic's messages keep their order.
+    Tried besides, in one process with both streams read: batches of 64 or of a whole phase
+    (1.52-1.55 of the bare loop against 1.60-1.63 with 16), rmw_fastrtps's ASYNCHRONOUS
+    publication mode (1.45-1.60, noisy; it is process-wide), and a thread that publishes
+    through rcl with the GIL released (ctypes): slower than publishing in line.
     """
 
     READER_CHECK_SAMPLES = 50  # [samples]: a reader matched mid-run waits at most this long
