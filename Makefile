@@ -17,7 +17,8 @@ test: setup
 
 bench: setup
 	@$(ENV) && cd bench && python bench_design_service.py && python bench_design_library.py \
-	  && python bench_sim.py && python bench_goals.py && python sim_accuracy.py
+	  && python bench_sim.py && python bench_goals.py && python sim_accuracy.py \
+	  && python landing_loads.py
 
 clean:
 	rm -rf build install log .venv

@@ -340,10 +340,13 @@ class JumpSimulation:
         self.ctrl[self._brake] = self.m_body
         self.model.actuator_biasprm[self._brake][2] = -gain
 
-    def lock_stroke(self) -> None:
-        """Switch on the equality that holds the stroke where it is now."""
-        self.model.eq_data[self._lock][0] = self.stroke()
+    def lock_stroke(self, at: Optional[float] = None) -> None:
+        """Switch on the equality that holds the stroke at `at` [scaled], or where it is now."""
+        self.model.eq_data[self._lock][0] = self.stroke() if at is None else at
         self.data.eq_active[self._lock] = 1
+
+    def unlock_stroke(self) -> None:
+        self.data.eq_active[self._lock] = 0
 
     def check_finite(self) -> None:
         """Raise _Diverged on a MuJoCo warning or a non-finite state."""
@@ -616,6 +619,16 @@ class _Runner:
         while True:
             if not coarse and sim.data.time >= coarse_from:
                 sim.use_flight_steps(True)
+                # The coarse steps cannot resolve the stiff end stop (MuJoCo holds its time
+                # constant at >= 2 steps): held against it at F, the stroke sank into the soft
+                # stop, and when the fine steps resumed, the stiff stop flung the body off it
+                # (0.1 m, J^ = 0.05, m^ = 20: 0.1 mm off at touchdown, the landing load 31 or
+                # 43 N where it is 32.6 N with fine flight steps). Released instead, the body
+                # drifted off the stop. So in coarse flight the stroke is locked at full
+                # extension, unloaded; the CoM moves the same (internal forces), and
+                # descend() hands the stroke back to the stop and the actuator's hold.
+                sim.data.ctrl[sim._push] = 0.0
+                sim.lock_stroke(sim.l_acc)
                 coarse = True
             dt = opt.timestep
             z_prev, v_prev = z, v
@@ -643,6 +656,9 @@ class _Runner:
             if sim.ground_force() > 0.0:
                 raise _Diverged("the foot reached the ground within one flight step")
         sim.use_flight_steps(False)
+        if coarse:  # the stop and the actuator's hold again (see flight())
+            sim.unlock_stroke()
+            sim.data.ctrl[sim._push] = sim.force
 
     def step_to_ground(self) -> None:
         """One fine step, shortened if the foot would pass the ground within it: contact then
@@ -698,11 +714,21 @@ class _Runner:
         impact_end = sim.data.time + IMPACT_CONTACT_TIMES * max(sim.time_scales.contact,
                                                                  sim.time_scales.stop)
         quiet_since = None
+        # After the impact the load and the quiet are checked every CHUNK_STEPS steps, on a
+        # grid counted from the impact's end, not wherever a chunk happens to end: a state
+        # sample ends a chunk too, and t_settled moved with the sample rate (by 0.2 ms, 200
+        # steps, at l = 1 cm, between 1 kHz and no samples).
+        next_check = None  # [steps]
         while True:
             if sim.data.time < impact_end:
                 self.step()
             else:
-                self.advance(CHUNK_STEPS)
+                if next_check is None:
+                    next_check = self.steps + CHUNK_STEPS
+                self.advance(next_check - self.steps)
+                if self.steps < next_check:  # the chunk ended at a sample
+                    continue
+                next_check += CHUNK_STEPS
             peak = max(peak, sim.leg_force())
             if abs(qvel[sim._leg_v]) < limit and abs(qvel[sim._stroke_v]) < limit:
                 quiet_since = sim.data.time if quiet_since is None else quiet_since

@@ -51,11 +51,12 @@ def frame_times(sim: dict) -> list[tuple[str, float]]:
     return frames
 
 
-def render_jump(report: dict, path: str) -> JumpOutcome:
+def render_jump(report: dict, path: str) -> tuple[JumpOutcome, list[tuple[str, float]]]:
     """Re-run the reported jump locally with the node's settings, film it and plot it.
 
     The run is deterministic: same model, timestep and settings as the sim node's, so its
-    measured h_max is the node's (printed on the figure for comparison).
+    measured h_max is the node's (printed on the figure for comparison). Returns the re-run's
+    outcome and the frames filmed: (label, sim time [s]) each.
     """
     design, sim_report = report["design"], report["sim"]
     duration = max(sim_report["t_settled"], sim_report["t_apex"])
@@ -74,21 +75,28 @@ def render_jump(report: dict, path: str) -> JumpOutcome:
         camera.azimuth, camera.elevation = 90.0, -5.0
         context["camera"] = camera
 
+    def film(label: str, t: float) -> None:
+        renderer = context["renderer"]
+        renderer.update_scene(context["sim"].data, camera=context["camera"])
+        frames.append((label, t, renderer.render().copy()))
+
     def on_sample(sample) -> None:
         samples.append(sample)
         while len(frames) < len(wanted) and sample.time >= wanted[len(frames)][1]:
-            renderer = context["renderer"]
-            renderer.update_scene(context["sim"].data, camera=context["camera"])
-            frames.append((wanted[len(frames)][0], sample.time, renderer.render().copy()))
+            film(wanted[len(frames)][0], sample.time)
 
     try:
         outcome = run_jump(robot_of_report(design), config, on_sample=on_sample,
                            on_start=on_start)
+        # The run ends the moment it settles, before the sample that would film it: the
+        # frames still wanted (settled) show the state it ended in.
+        for label, _ in wanted[len(frames):]:
+            film(label, outcome.sim_time)
     finally:
         if "renderer" in context:
             context["renderer"].close()
     _draw(path, design, sim_report, outcome, samples, frames)
-    return outcome
+    return outcome, [(label, t) for label, t, _ in frames]
 
 
 def _draw(path, design, sim_report, outcome, samples, frames) -> None:
@@ -104,12 +112,13 @@ def _draw(path, design, sim_report, outcome, samples, frames) -> None:
     ax.plot(t, [s.body_height for s in samples], "C3-", label="body centre of mass")
     ax.plot(t, [s.leg_height for s in samples], "C0-", label="leg foot")
     ax.plot(t, [s.com_height for s in samples], "k--", lw=0.8, label="robot centre of mass")
-    for key, name in (("t_catch", "catch"), ("t_liftoff", "lift-off"), ("t_apex", "apex"),
-                      ("t_touchdown", "touchdown")):
+    # catch and lift-off can be a few steps apart: their labels go either side of their lines
+    for key, name, side in (("t_catch", "catch", "right"), ("t_liftoff", "lift-off", "left"),
+                            ("t_apex", "apex", "right"), ("t_touchdown", "touchdown", "right")):
         if sim_report[key] > 0.0:
             ax.axvline(sim_report[key], color="0.6", lw=0.8, ls=":")
             ax.annotate(name, (sim_report[key], ax.get_ylim()[1]), fontsize=8, rotation=90,
-                        va="top", ha="right")
+                        va="top", ha=side)
     ax.set_xlabel("sim time [s]")
     ax.set_ylabel("height above ground [m]")
     ax.grid(True, alpha=0.3)

@@ -26,6 +26,8 @@ CONSTRAINT_IMPEDANCE = 0.99  # [-]
 # Radius of the foot sphere and size of the drawn body, in leg lengths (geometry only).
 FOOT_RADIUS = 0.02  # [l]
 BODY_HALF_SIZE = 0.08  # [l]
+# The column is drawn at least this thick, to be seen in a filmstrip frame (geometry only).
+COLUMN_DRAWN_RADIUS = 0.025  # [l]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -174,11 +176,11 @@ def build_model(robot: RobotSpec, force_scale: float, timestep: float,
     leg.add_joint(name="leg_z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0])
     leg.add_geom(name="foot", type=mujoco.mjtGeom.mjGEOM_SPHERE,
                  size=[FOOT_RADIUS, 0.0, 0.0], pos=[0.0, 0.0, FOOT_RADIUS], condim=1,
-                 solref=contact_solref, solimp=impedance, rgba=[0.2, 0.2, 0.2, 1])
+                 solref=contact_solref, solimp=impedance, rgba=[0.55, 0.55, 0.6, 1])
     leg.add_geom(name="column", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
                  fromto=[0.0, 0.0, FOOT_RADIUS, 0.0, 0.0, 1.0],
-                 size=[max(radius, 0.01), 0.0, 0.0], contype=0, conaffinity=0,
-                 rgba=[0.15, 0.3, 0.6, 1])
+                 size=[max(radius, COLUMN_DRAWN_RADIUS), 0.0, 0.0], contype=0, conaffinity=0,
+                 rgba=[0.35, 0.6, 1.0, 1])
 
     body = leg.add_body(name="body", pos=[0.0, 0.0, 1.0 + BODY_HALF_SIZE])
     body.explicitinertial = True

@@ -101,16 +101,36 @@ def test_landing_load_does_not_depend_on_the_timestep(landing):
 
 
 @pytest.mark.parametrize("landing", [Landing.LOCKED, Landing.BRAKE])
-def test_landing_does_not_depend_on_the_flight_timestep(landing):
-    # The coarse flight steps soften the end stop; the fine steps before touchdown must undo
-    # that before the landing, or (locked) the lock holds the stroke against the stop.
-    robot = robot_of(designed(1.0))
-    runs = [run_jump(robot, SimConfig(landing=landing, sample_period=0.0,
-                                      flight_timestep=flight_timestep))
-            for flight_timestep in (1e-3, 4e-3)]
-    assert runs[1].flight_steps < 0.3 * runs[0].flight_steps
-    assert_allclose(runs[1].peak_leg_load_landing, runs[0].peak_leg_load_landing, rtol=1e-5)
-    assert_allclose(runs[1].h_max, runs[0].h_max, rtol=1e-12)
+@pytest.mark.parametrize("l, m_hat, j_hat", [(1.0, 1.9, 0.92), (0.01, 20.0, 0.05),
+                                             (0.1, 20.0, 3.0)])
+def test_landing_does_not_depend_on_the_flight_timestep(landing, l, m_hat, j_hat):
+    # The coarse flight steps soften the end stop (MuJoCo holds a time constant >= 2 steps).
+    # Held against it, the stroke sank in and was flung off when the fine steps resumed; the
+    # fine steps before touchdown must leave the stroke as a fine flight would have. At 1 cm,
+    # m^ = 20, J^ = 0.05 the braked landing load was once 70 % off, at 0.1 m, m^ = 20, J^ = 3
+    # 14 % (bench/landing_loads.py).
+    robot = robot_of(designed(l, j_hat, m_hat))
+    default = run_jump(robot, SimConfig(landing=landing, sample_period=0.0))
+    fine = run_jump(robot, SimConfig(landing=landing, sample_period=0.0,
+                                     flight_timestep=default.flight_timestep / 30.0))
+    assert default.status == fine.status == Status.OK, (default.message, fine.message)
+    assert fine.flight_steps > 10 * default.flight_steps
+    assert_allclose(default.peak_leg_load_landing, fine.peak_leg_load_landing, rtol=1e-4)
+    assert abs(default.t_touchdown - fine.t_touchdown) < default.timestep
+    assert_allclose(default.h_max, fine.h_max, rtol=1e-9)
+
+
+@pytest.mark.parametrize("landing", [Landing.LOCKED, Landing.BRAKE])
+def test_settling_time_does_not_depend_on_the_sample_rate(landing):
+    # Samples end chunks of steps; the settle checks once ran at every chunk's end, and
+    # t_settled moved by 200 steps at 1 cm between 1 kHz and no samples.
+    robot = robot_of(designed(0.01, 3.0, 0.2))
+    runs = [run_jump(robot, SimConfig(landing=landing, flight_timestep=1e-4,
+                                      sample_period=period)) for period in (0.0, 1e-3, 3.7e-4)]
+    assert all(run.status == Status.OK for run in runs)
+    for run in runs[1:]:
+        assert abs(run.t_settled - runs[0].t_settled) < 1e-9
+        assert_allclose(run.peak_leg_load_landing, runs[0].peak_leg_load_landing, rtol=1e-9)
 
 
 def test_phases_come_in_order_and_samples_in_sim_time():

@@ -1,0 +1,30 @@
+"""The filmstrip of --render, from a real local run (MuJoCo's offscreen renderer, osmesa)."""
+
+from jump_design_pkg import convert as design_convert
+from jump_design_pkg import model
+from jump_msgs_defs.msg import Design as DesignMsg
+from jump_sim_pkg import convert
+from jump_sim_pkg.jump import SimConfig, run_jump
+from jump_sim_pkg.render import frame_times, render_jump
+
+
+def test_filmstrip_has_every_phase_up_to_settled(tmp_path):
+    # The hard corner: 1 cm leg, light body, high jump. The run ends the moment it settles,
+    # before any sample at t_settled: the settled frame was once missing for it.
+    design = design_convert.fill_design_msg(
+        DesignMsg(), model.solve_design(0.01, jump_rate=3.0, mass_rate=0.2)[0], 0, "render")
+    outcome = run_jump(convert.robot_from_design(design), SimConfig(sample_period=0.0))
+    sim = convert.result_to_dict(convert.result_msg(outcome, design))
+    report = {"design": design_convert.design_msg_to_dict(design), "sim": sim}
+    path = tmp_path / "jump.png"
+    rerun, frames = render_jump(report, str(path))
+    assert rerun.h_max == outcome.h_max  # the same run: deterministic
+    wanted = frame_times(sim)
+    assert [label for label, _ in frames] == [label for label, _ in wanted]
+    assert frames[-1][0] == "settled"
+    # each at (or just after) its time; the re-run samples, which moves its steps by a fraction
+    # of one before touchdown, and so t_settled
+    slack = sim["settings"]["timestep"]
+    for (label, t), (_, t_wanted) in zip(frames, wanted):
+        assert t_wanted - slack <= t < t_wanted + 0.01 * sim["sim_time"], label
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
