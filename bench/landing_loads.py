@@ -1,9 +1,10 @@
 """The landing load over the design range (as sim_accuracy.py: l from 1 cm to 2 m, m_hat 0.2 /
 1.9 / 20, J_hat 0.05 / 0.92 / 3), both landing models: its ratio to P_buc, and how much it and
 the touchdown time move when the free-flight (RK4) step is FINER times shorter than the
-default. The flight is ballistic, so neither should move."""
+default. The flight is ballistic, so neither should move. `--timestep` shortens the fine
+(Euler) step FINER_EULER times instead: the convergence of the impact itself."""
 
-import math
+import argparse
 import time
 
 from common import robot_of
@@ -12,11 +13,17 @@ from jump_sim_pkg.jump import Landing, SimConfig, Status, run_jump
 from sim_accuracy import JUMP_RATES, LEG_LENGTHS, MASS_RATES
 
 FINER = 30  # [-]
+FINER_EULER = 2  # [-]
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--timestep", action="store_true",
+                        help=f"compare with a {FINER_EULER}x finer Euler step instead")
+    args = parser.parse_args()
     t0 = time.perf_counter()
-    print(f"landing load / P_buc, and its change [%] with a flight step {FINER}x finer")
+    which = (f"an Euler step {FINER_EULER}x" if args.timestep else f"a flight step {FINER}x")
+    print(f"landing load / P_buc, and its change [%] with {which} finer")
     worst_load, worst_touchdown = 0.0, 0.0
     for landing in (Landing.BRAKE, Landing.LOCKED):
         print(f"{landing.name.lower()}: | l [m] | m_hat | " + " | ".join(
@@ -28,9 +35,11 @@ def main() -> None:
                     design = model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat)[0]
                     robot = robot_of(design)
                     out = run_jump(robot, SimConfig(landing=landing, sample_period=0.0))
-                    fine = run_jump(robot, SimConfig(
-                        landing=landing, sample_period=0.0,
-                        flight_timestep=out.flight_timestep / FINER))
+                    finer = (dict(timestep=out.timestep / FINER_EULER,
+                                  flight_timestep=out.flight_timestep) if args.timestep
+                             else dict(flight_timestep=out.flight_timestep / FINER))
+                    fine = run_jump(robot, SimConfig(landing=landing, sample_period=0.0,
+                                                     **finer))
                     if out.status != Status.OK or fine.status != Status.OK:
                         cells.append(f"{out.status.name}/{fine.status.name}")
                         continue
