@@ -29,7 +29,9 @@ float64 t_catch              # end stop reached [s]
 float64 t_liftoff            # foot leaves the ground [s]
 float64 t_apex               # centre of mass at its highest [s]
 float64 t_touchdown          # foot back on the ground [s]; 0 without landing
-float64 t_settled            # at rest again [s]; 0 without landing
+float64 t_settled            # at rest again [s]; 0 without landing: when both joints' speeds
+                             # have stayed below 1e-4 of the lift-off speed for 50 ground-
+                             # contact time constants (checked every 256 steps after impact)
 
 uint32 steps                 # MuJoCo steps taken
 uint32 flight_steps          # of which RK4 steps in free flight
