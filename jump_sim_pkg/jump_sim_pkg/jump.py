@@ -67,8 +67,9 @@ TOUCHDOWN_DEPTH = 1e-12  # [l]
 # steps, or every CHUNK_STEPS fine steps' worth of sim time, whichever comes first (a coarse
 # flight step is a hundredth of sqrt(l/g): 256 of them would leave a whole flight unpaced).
 CHUNK_STEPS = 256  # [-]
-# After touchdown every step is watched for the impact's peak load for this long, in
-# time constants of the landing contact; after that, at the end of each chunk of steps.
+# After touchdown (and after the actuator comes on) every step is watched for the peak
+# load for this long, in time constants of the ground contact (or of the end stop, if
+# longer); after that, at the end of each chunk of steps.
 IMPACT_CONTACT_TIMES = 20.0  # [-]
 # Braking gain after touchdown, in units of (force / lift-off speed): saturates at F nearly
 # all the way down, then damps the last of the relative motion.
@@ -564,12 +565,19 @@ class _Runner:
         peak = 0.0
         # Relative acceleration of the stroke is at most F over the reduced mass (+ g margin).
         accel = sim.force / sim.scaled.reduced_mass + 1.0
+        # The ground takes the actuator's force as a step, and its first step carries the
+        # stroke's largest load (11 % over the steady one at 2 m, m^ = 20, J^ = 0.05): watched
+        # step by step, as the landing's impact is. Read only at the ends of chunks, which
+        # samples cut too, the reported peak moved with the sample rate.
+        transient_end = sim.data.time + IMPACT_CONTACT_TIMES * max(sim.time_scales.contact,
+                                                                   sim.time_scales.stop)
         while True:
             # Chunks in C while the stop is surely out of reach (half the distance left, at the
             # largest possible acceleration); the last steps before the catch one by one.
             gap, v = 0.5 * (sim.l_acc - qpos[sim._stroke_q]), abs(qvel[sim._stroke_v])
             reach = (math.sqrt(v * v + 2.0 * accel * gap) - v) / accel if gap > 0.0 else 0.0
-            chunk = self.chunk_size(int(reach / sim.dt))
+            chunk = (self.chunk_size(int(reach / sim.dt)) if sim.data.time >= transient_end
+                     else 1)
             if chunk >= 2:
                 self.step(chunk)
                 peak = max(peak, sim.leg_force())

@@ -120,6 +120,23 @@ def test_landing_does_not_depend_on_the_flight_timestep(landing, l, m_hat, j_hat
     assert_allclose(default.h_max, fine.h_max, rtol=1e-9)
 
 
+def test_stroke_load_is_the_largest_of_every_step_whatever_the_sample_rate():
+    # The ground takes the actuator's force as a step; its first step carries the stroke's
+    # largest load (11 % over the steady one here). Read only where chunks of steps ended,
+    # which samples decide too, the peak once moved by 11 % with the sample rate.
+    robot = robot_of(designed(2.0, 0.05, 20.0))
+    every_step = []
+    dt = run_jump(robot, SimConfig(landing=Landing.NONE, sample_period=0.0)).timestep
+    traced = run_jump(robot, SimConfig(landing=Landing.NONE, sample_period=0.5 * dt),
+                      on_sample=lambda s: every_step.append(s) if s.phase == Phase.STROKE else None)
+    assert traced.status == Status.OK
+    assert len(every_step) > 0.9 * (traced.t_liftoff - traced.t_stroke_start) / dt
+    true_peak = max(s.leg_force for s in every_step)
+    for period in (0.0, 1e-3, 3.7e-4):
+        out = run_jump(robot, SimConfig(landing=Landing.NONE, sample_period=period))
+        assert_allclose(out.peak_leg_load_stroke, true_peak, rtol=1e-12)
+
+
 @pytest.mark.parametrize("landing", [Landing.LOCKED, Landing.BRAKE])
 def test_settling_time_does_not_depend_on_the_sample_rate(landing):
     # Samples end chunks of steps; the settle checks once ran at every chunk's end, and
