@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import threading
 import time
-from typing import Optional
+from typing import Callable, Optional
 
 import rclpy
 from rclpy.context import Context
@@ -26,6 +26,21 @@ from jump_msgs_defs.srv import ComputeDesign
 from jump_design_pkg.design_node import DESIGN_SERVICE
 
 RESEND_AFTER = 1.0  # a design request still unanswered after this is sent again [s]
+# How often a wait for a peer (a service, an action server, a monitor) looks again [s].
+# rclpy's own wait_for_service and wait_for_server look every 0.25 s (rclpy issue #58), so a
+# server discovered a few ms after the client was made cost a whole 0.25 s per wait.
+POLL_PERIOD = 0.01  # [s]
+
+
+def poll_until(ready: Callable[[], bool], timeout_sec: float, context: Context) -> bool:
+    """Look at ready() every POLL_PERIOD until it is true, timeout_sec passes or the context
+    shuts down; its last answer."""
+    deadline = time.monotonic() + timeout_sec
+    while not ready():
+        if time.monotonic() >= deadline or not context.ok():
+            return ready()
+        time.sleep(POLL_PERIOD)
+    return True
 
 
 def wait_for(future: Future, timeout_sec: float) -> bool:
@@ -100,7 +115,7 @@ class DesignClient(RosClient):
 
     def wait_for_service(self, timeout_sec: float) -> bool:
         """True once a design service answers discovery within timeout_sec."""
-        return self._client.wait_for_service(timeout_sec=timeout_sec)
+        return poll_until(self._client.service_is_ready, timeout_sec, self.context)
 
     def design(self, request: ComputeDesign.Request,
                timeout_sec: float = 5.0) -> Optional[ComputeDesign.Response]:

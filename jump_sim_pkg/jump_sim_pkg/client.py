@@ -8,7 +8,7 @@ from typing import Optional
 
 from rclpy.action import ActionClient
 
-from jump_design_pkg.client import DesignClient
+from jump_design_pkg.client import DesignClient, poll_until
 from jump_design_pkg.qos import KEPT_VERDICTS
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import Design as DesignMsg
@@ -18,12 +18,43 @@ from jump_sim_pkg.monitor_node import VERDICT_TOPIC
 from jump_sim_pkg.sim_node import ACTION_NAME, RESULT_TOPIC
 
 
+class _SerialActionClient(ActionClient):
+    """An ActionClient whose requests and the handling of their responses cannot interleave.
+
+    rclpy 7.1 sends a goal (result, cancel) request first and records its sequence number
+    after; a response that the executor thread takes in between is dropped ("Ignoring
+    unexpected goal response") and that request's future never completes. Seen once in
+    `make test`: a goal to a sim node that accepted it at once got no goal handle in 10 s.
+    Here sending and handling take one lock.
+    """
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._serial = threading.RLock()
+
+    def send_goal_async(self, *args, **kwargs):
+        with self._serial:
+            return super().send_goal_async(*args, **kwargs)
+
+    def _get_result_async(self, goal_handle):
+        with self._serial:
+            return super()._get_result_async(goal_handle)
+
+    def _cancel_goal_async(self, goal_handle):
+        with self._serial:
+            return super()._cancel_goal_async(goal_handle)
+
+    async def execute(self, taken_data):
+        with self._serial:
+            return await super().execute(taken_data)
+
+
 class StackClient(DesignClient):
     """Design service, SimulateJump action and the verdict topic, in one client node."""
 
     def __init__(self, name: str = "jump_client") -> None:
         super().__init__(name, background=True)  # verdicts arrive while nobody waits
-        self._action = ActionClient(self.node, SimulateJump, ACTION_NAME)
+        self._action = _SerialActionClient(self.node, SimulateJump, ACTION_NAME)
         self._verdicts: dict[str, JumpVerdict] = {}
         self._verdict_arrived = threading.Condition()
         self._verdict_sub = self.node.create_subscription(JumpVerdict, VERDICT_TOPIC,
@@ -41,19 +72,15 @@ class StackClient(DesignClient):
         def left() -> float:
             return max(0.0, deadline - time.monotonic())
 
-        return (self.wait_for_service(left()) and self._action.wait_for_server(timeout_sec=left())
+        return (self.wait_for_service(left())
+                and poll_until(self._action.server_is_ready, left(), self.context)
                 and self.wait_for_monitor(left()))
 
     def wait_for_monitor(self, timeout_sec: float) -> bool:
         """True once a monitor listens to results and our verdict subscription is matched."""
-        deadline = time.monotonic() + timeout_sec
-        while True:
-            if (self.node.count_subscribers(RESULT_TOPIC) > 0
-                    and self._verdict_sub.get_publisher_count() > 0):  # matched, not just seen
-                return True
-            if time.monotonic() >= deadline:
-                return False
-            time.sleep(0.02)
+        return poll_until(lambda: (self.node.count_subscribers(RESULT_TOPIC) > 0
+                                   and self._verdict_sub.get_publisher_count() > 0),  # matched
+                          timeout_sec, self.context)
 
     def simulate(self, design: DesignMsg, settings: SimSettings,
                  timeout_sec: float = 600.0) -> Optional[SimulateJump.Result]:
