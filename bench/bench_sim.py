@@ -5,7 +5,7 @@ State at 1 kHz is measured three ways: with nobody subscribed, when the sim node
 state at 1 kHz but publishes none of it (a stream with no reader is skipped); with one idle
 reader of /jump/state in another process (state_listener.py), when every sample goes out once
 and rmw_fastrtps delivers it; and with one idle reader of each stream, when every sample goes
-out twice (JumpState, JointState).
+out twice (JumpState, JointState); and that with JointState at 100 Hz (joint_state_rate).
 
 The node and the bare loop take turns, one jump each per round, so both meet the same quick
 and slow spells of a shared machine: each line gives the best of REPEAT and the median of
@@ -109,13 +109,15 @@ def main() -> None:
     print(f"one jump at l = 1 m, Table II design; best of {REPEAT} in turns with a bare "
           f"Python loop of mj_step over the same steps")
     core_runs()
-    for label, publish_rate, read in (
-            ("sim node, 1 kHz, nobody subscribed:", 1000.0, ()),
-            ("  the same, /jump/state read:", 1000.0, ("/jump/state",)),
-            ("  the same, both streams read:", 1000.0, ("/jump/state", "/joint_states")),
-            ("sim node, publish_rate 0:", 0.0, ())):
-        with Stack(params={"sim_node": {"publish_rate": publish_rate}},
-                   log_file=subprocess.DEVNULL):
+    both = ("/jump/state", "/joint_states")
+    for label, params, read in (
+            ("sim node, 1 kHz, nobody subscribed:", {"publish_rate": 1000.0}, ()),
+            ("  the same, /jump/state read:", {"publish_rate": 1000.0}, ("/jump/state",)),
+            ("  the same, both streams read:", {"publish_rate": 1000.0}, both),
+            ("  both read, joint_state_rate 100 Hz:",
+             {"publish_rate": 1000.0, "joint_state_rate": 100.0}, both),
+            ("sim node, publish_rate 0:", {"publish_rate": 0.0}, ())):
+        with Stack(params={"sim_node": params}, log_file=subprocess.DEVNULL):
             with StackClient("bench_sim") as client:
                 assert client.stack_ready(30.0)
                 if read:  # one reader per stream read, idle: the delivery cost alone
@@ -136,7 +138,7 @@ def main() -> None:
                       f"{run.flight_steps} RK4 of {run.settings.flight_timestep:.3g} s; bare loop "
                       f"{min(bares) * 1e3:.1f} ms")
                 print(line("  action round trip:", trips, bares, run.sim_time))
-                if publish_rate > 0.0:
+                if params["publish_rate"] > 0.0:
                     jumpctl_latency()
 
 

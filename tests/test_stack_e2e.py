@@ -29,6 +29,21 @@ def design(client, l=0.1, j_hat=0.92, m_hat=1.9):
     return response.design
 
 
+def assert_on_grid(times: list[float], period: float) -> None:
+    """A best-effort stream at `period` of sim time: never backwards, and on its grid. A
+    Python subscriber of streams from a run 30x faster than real time misses some messages
+    (the mean /clock spacing once read 12 ms), so: every gap is a whole number of periods,
+    within a step (a message goes with the first state sample on or after its grid time, and
+    a sample with the first step that reaches it: up to one 1 ms flight step late), and the
+    shortest is one period."""
+    assert len(times) > 10 and all(b > a for a, b in zip(times, times[1:]))
+    gaps = [b - a for a, b in zip(times, times[1:])]
+    periods = [round(gap / period) for gap in gaps]
+    off = [(gap, n) for gap, n in zip(gaps, periods) if n < 1 or abs(gap - period * n) > 1.1e-3]
+    assert not off, off
+    assert min(periods) == 1, gaps
+
+
 def test_jump_passes_and_streams_state(start_stack, stack_client):
     start_stack()
     assert stack_client.stack_ready(READY)
@@ -66,20 +81,9 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
         assert list(joint.effort) == [state.ground_force, state.actuator_force]
         assert joint.velocity[0] == state.leg_velocity
         assert abs(state.com_height) < 10.0 and state.phase <= JumpState.PHASE_SETTLED
-    # /clock: sim time, never backwards, on the default 100 Hz grid. It is best effort, and a
-    # Python subscriber of three streams from a run 30x faster than real time misses some
-    # ticks (the mean spacing once read 12 ms), so: every gap is a whole number of 10 ms
-    # periods, within a step (a tick goes with the first state sample on or after its grid
-    # time, and a sample with the first step that reaches it: up to one 1 ms flight step
-    # late), and the shortest is one period.
+    # /clock: sim time, never backwards, on the default 100 Hz grid
     ticks = [c.clock.sec + 1e-9 * c.clock.nanosec for c in clocks]
-    assert len(ticks) > 10 and all(b > a for a, b in zip(ticks, ticks[1:]))
-    run_ticks = [t for t in ticks if stamps[0] <= t <= stamps[-1]]
-    gaps = [b - a for a, b in zip(run_ticks, run_ticks[1:])]
-    periods = [round(gap / 0.01) for gap in gaps]
-    off = [(gap, n) for gap, n in zip(gaps, periods) if n < 1 or abs(gap - 0.01 * n) > 1.1e-3]
-    assert not off, off
-    assert min(periods) == 1, gaps
+    assert_on_grid([t for t in ticks if stamps[0] <= t <= stamps[-1]], 0.01)
     deadline = time.monotonic() + 5.0
     while not diagnostics and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -87,6 +91,24 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
     # the leg passes the jump but not the landing: WARN, with the figures
     assert diagnostics[-1].status[0].level == DiagnosticStatus.WARN
     assert any(kv.key == "h_max_rel_error" for kv in diagnostics[-1].status[0].values)
+
+
+def test_joint_states_at_a_rate_of_their_own(start_stack, stack_client):
+    start_stack(params={"sim_node": {"joint_state_rate": 50.0}})
+    assert stack_client.stack_ready(READY)
+    states, joints = [], []
+    stack_client.node.create_subscription(JumpState, "/jump/state", states.append,
+                                          SENSOR_STATE)
+    stack_client.node.create_subscription(JointState, "/joint_states", joints.append,
+                                          SENSOR_STATE)
+    time.sleep(1.0)  # let the new subscriptions match
+    result = stack_client.simulate(design(stack_client), SimSettings())
+    assert result.success, result.message
+    stamp = lambda msg: msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec  # noqa: E731
+    assert_on_grid([stamp(j) for j in joints], 0.02)
+    # the state stream keeps publish_rate (1 kHz): its shortest gap is 1 ms
+    ours = [stamp(s) for s in states if s.design_id == result.result.design_id]
+    assert min(b - a for a, b in zip(ours, ours[1:])) < 1.5e-3
 
 
 def test_a_stream_subscribed_during_a_run_is_published_from_then_on(start_stack, stack_client):

@@ -53,6 +53,11 @@ def _stamp(seconds: float) -> Time:
     return Time(sec=sec, nanosec=nanosec)
 
 
+def _next_on_grid(now: float, period: float) -> float:
+    """The first multiple of period after now [s]; with period 0, now itself (every sample)."""
+    return (math.floor(now / period) + 1.0) * period if period > 0.0 else now
+
+
 def _float_param(description: str, low: float, high: float) -> ParameterDescriptor:
     return ParameterDescriptor(description=description, floating_point_range=[
         FloatingPointRange(from_value=low, to_value=high)])
@@ -86,7 +91,7 @@ class _StatePublisher:
     READER_CHECK_SAMPLES = 50  # [samples]: a reader matched mid-run waits at most this long
 
     def __init__(self, joint_pub, state_pub, clock_pub, design_id: str, offset: float,
-                 clock_period: float, batch: int) -> None:
+                 clock_period: float, joint_period: float, batch: int) -> None:
         self._publishers = (joint_pub, state_pub, clock_pub)
         self._handles = [pub.handle for pub in self._publishers]
         self._read = (True, True, True)  # which streams have readers: counted at once
@@ -101,6 +106,8 @@ class _StatePublisher:
         self._offset = offset  # [s] sim time of the run's start on /clock
         self._clock_period = clock_period  # [s] of sim time; 0 = with every sample
         self._next_clock = 0.0  # [s] sim time of the next /clock
+        self._joint_period = joint_period  # [s] of sim time; 0 = with every sample
+        self._next_joint = 0.0  # [s] sim time of the next JointState
 
     def __enter__(self) -> "_StatePublisher":
         for handle in self._handles:  # not destroyed while in use (rclpy defers it)
@@ -121,16 +128,16 @@ class _StatePublisher:
         joints, states, clocks = self._held
         sec, nanosec = split_stamp(self._offset + sample.time)
         if sample.time >= self._next_clock:  # on a grid of clock periods in sim time
-            if self._clock_period > 0.0:
-                self._next_clock = (math.floor(sample.time / self._clock_period) + 1.0) \
-                    * self._clock_period
+            self._next_clock = _next_on_grid(sample.time, self._clock_period)
             if clock_read:
                 clocks.append(self._encode_clock(sec, nanosec))
-        if joint_read:
-            joints.append(self._encode_joint(
-                sec, nanosec, (sample.leg_height, sample.stroke),
-                (sample.leg_velocity, sample.stroke_velocity),
-                (sample.ground_force, sample.actuator_force)))
+        if sample.time >= self._next_joint:  # on a grid of its own periods, too
+            self._next_joint = _next_on_grid(sample.time, self._joint_period)
+            if joint_read:
+                joints.append(self._encode_joint(
+                    sec, nanosec, (sample.leg_height, sample.stroke),
+                    (sample.leg_velocity, sample.stroke_velocity),
+                    (sample.ground_force, sample.actuator_force)))
         if state_read:
             states.append(self._encode_state(sec, nanosec, sample.phase,
                                              convert.state_values(sample)))
@@ -186,6 +193,11 @@ class SimNode(Node):
         self.declare_parameter("clock_rate", 100.0, _float_param(
             "/clock rate in sim time [Hz], at most publish_rate; 0 = with every state sample. "
             "Each message published costs about 10 us of the run (see bench/)", 0.0, 1e6))
+        self.declare_parameter("joint_state_rate", 0.0, _float_param(
+            "/joint_states rate in sim time [Hz], at most publish_rate; 0 = with every state "
+            "sample. RViz and robot_state_publisher (whose TF follows it) need far less than "
+            "1 kHz, and each message delivered costs about 3 us of the run (see bench/)",
+            0.0, 1e6))
         self.declare_parameter("real_time_factor", 0.0, _float_param(
             "0 = as fast as possible, 1 = wall-clock real time [-]", 0.0, 1e3))
         self.declare_parameter("damping_ratio", 1.0, _float_param(
@@ -274,9 +286,11 @@ class SimNode(Node):
         offset = self._sim_clock
         design_id = design.design_id
         clock_rate = self.get_parameter("clock_rate").value
+        joint_rate = self.get_parameter("joint_state_rate").value
         streams = _StatePublisher(self._joint_pub, self._state_pub, self._clock_pub,
                                   design_id, offset,
                                   1.0 / clock_rate if clock_rate > 0.0 else 0.0,
+                                  1.0 / joint_rate if joint_rate > 0.0 else 0.0,
                                   STATE_BATCH if config.real_time_factor == 0.0 else 1)
 
         def on_phase(sample: Sample) -> None:
