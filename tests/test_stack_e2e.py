@@ -1,6 +1,7 @@
 """The whole stack end to end: real design, sim and monitor nodes, each in its own process."""
 
 import json
+import os
 import threading
 import time
 
@@ -171,7 +172,7 @@ def test_faults_are_results_and_the_node_takes_the_next_goal(start_stack, stack_
 
 
 def test_divergence_through_the_node_is_a_result(start_stack, stack_client):
-    start_stack(params={"sim_node": {"damping_ratio": 0.001}})
+    stack = start_stack(params={"sim_node": {"damping_ratio": 0.001}})
     assert stack_client.stack_ready(READY)
     d = design(stack_client, l=1.0)
     result = stack_client.simulate(d, SimSettings(timestep=0.05))
@@ -179,6 +180,9 @@ def test_divergence_through_the_node_is_a_result(start_stack, stack_client):
     assert "mjWARN" in result.message
     verdict = stack_client.verdict(d.design_id)
     assert verdict is not None and not verdict.passed and "diverged" in verdict.reason
+    # MuJoCo's own warning is in the node's log (pread: the nodes write on at the file's end)
+    log = os.pread(stack.log_file.fileno(), 1 << 22, 0).decode(errors="replace")
+    assert "[sim_node]: MuJoCo: Nan, Inf or huge value" in log
     again = stack_client.simulate(design(stack_client, l=1.0),
                                   SimSettings(landing_mode=SimSettings.LANDING_NONE))
     assert again.success, again.message

@@ -9,6 +9,7 @@ import queue
 import threading
 from typing import Callable, Optional
 
+import mujoco
 import rclpy
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
@@ -215,6 +216,11 @@ class SimNode(Node):
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, KEPT_RESULTS)
         self._sim_clock = 0.0  # [s] sim time of all finished runs, so /clock never goes back
 
+        # MuJoCo's own warnings (a diverging run's "Nan, Inf or huge value in QACC") go to
+        # this node's log; its default handler wrote them to MUJOCO_LOG.TXT in the working
+        # directory. The run itself reads the warning counts and ends DIVERGED either way.
+        mujoco.set_mju_user_warning(
+            lambda text: self.get_logger().warning(f"MuJoCo: {text.strip()}"))
         self._runs: "queue.Queue[Optional[_Run]]" = queue.Queue()
         # wakes the executor when a run is over, so the goal awaiting it resumes
         self._run_over = self.create_guard_condition(lambda: None)
