@@ -128,7 +128,8 @@ def test_stroke_load_is_the_largest_of_every_step_whatever_the_sample_rate():
     every_step = []
     dt = run_jump(robot, SimConfig(landing=Landing.NONE, sample_period=0.0)).timestep
     traced = run_jump(robot, SimConfig(landing=Landing.NONE, sample_period=0.5 * dt),
-                      on_sample=lambda s: every_step.append(s) if s.phase == Phase.STROKE else None)
+                      on_sample=every_step.append)
+    every_step = [s for s in every_step if s.phase == Phase.STROKE]
     assert traced.status == Status.OK
     assert len(every_step) > 0.9 * (traced.t_liftoff - traced.t_stroke_start) / dt
     true_peak = max(s.leg_force for s in every_step)
