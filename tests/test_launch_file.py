@@ -6,6 +6,7 @@ import ast
 import pathlib
 from importlib.metadata import entry_points
 
+import domain_coordinator
 import rclpy
 
 from jump_design_pkg.design_node import DesignNode
@@ -46,7 +47,14 @@ def test_the_launch_file_starts_the_three_nodes_by_installed_executables():
 def test_every_parameter_the_launch_file_sets_is_declared_by_its_node():
     nodes = [node for node in launched_nodes() if node["params"]]
     assert nodes  # the file sets some (auto mode)
-    rclpy.init()
+    # In a ROS domain of their own: built in the tests' domain (and destroyed), they broke
+    # later stack tests of this process (goals unanswered, verdicts missing), 3 of them once.
+    with domain_coordinator.domain_id() as domain:
+        rclpy.init(domain_id=domain)
+        _check_declared(nodes)
+
+
+def _check_declared(nodes: list[dict]) -> None:
     try:
         for node in nodes:
             built = NODE_CLASSES[node["name"]]()  # the real node, in this process
