@@ -347,6 +347,7 @@ class JumpSimulation:
         self.data.eq_active[self._lock] = 1
 
     def unlock_stroke(self) -> None:
+        """Switch the lock off: the stroke is free between its stops again."""
         self.data.eq_active[self._lock] = 0
 
     def check_finite(self) -> None:
