@@ -519,6 +519,12 @@ class _Runner:
     def seconds(self) -> float:
         return self.sim.data.time * self.sim.scale.time
 
+    def watch_end(self) -> float:
+        """[scaled] sim time until which every step is watched for a load's peak, from now:
+        IMPACT_CONTACT_TIMES of the slower of ground contact and end stop."""
+        ts = self.sim.time_scales
+        return self._data.time + IMPACT_CONTACT_TIMES * max(ts.contact, ts.stop)
+
     # --- the phases -------------------------------------------------------------------------
 
     def run(self) -> None:
@@ -570,8 +576,7 @@ class _Runner:
         # stroke's largest load (11 % over the steady one at 2 m, m^ = 20, J^ = 0.05): watched
         # step by step, as the landing's impact is. Read only at the ends of chunks, which
         # samples cut too, the reported peak moved with the sample rate.
-        transient_end = sim.data.time + IMPACT_CONTACT_TIMES * max(sim.time_scales.contact,
-                                                                   sim.time_scales.stop)
+        transient_end = self.watch_end()
         while True:
             # Chunks in C while the stop is surely out of reach (half the distance left, at the
             # largest possible acceleration); the last steps before the catch one by one.
@@ -720,8 +725,7 @@ class _Runner:
             sim.brake_stroke(BRAKE_GAIN * sim.force / v_land)
         limit = SETTLED_SPEED_FRACTION * self.v_liftoff
         quiet_needed = SETTLED_CONTACT_TIMES * sim.time_scales.contact
-        impact_end = sim.data.time + IMPACT_CONTACT_TIMES * max(sim.time_scales.contact,
-                                                                 sim.time_scales.stop)
+        impact_end = self.watch_end()
         quiet_since = None
         # After the impact the load and the quiet are checked every CHUNK_STEPS steps, on a
         # grid counted from the impact's end, not wherever a chunk happens to end: a state
