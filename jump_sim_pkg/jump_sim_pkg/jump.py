@@ -697,13 +697,12 @@ class _Runner:
         qvel = sim.data.qvel
         self.descend()
         if sim.config.landing == Landing.LOCKED:
-            # Locked while still in the air, so that the whole robot strikes as one. The coarse
-            # flight steps soften the end stop (MuJoCo holds a constraint's time constant at
-            # >= 2 steps), so the fine steps first let the stiff stop take back that deeper
-            # penetration, for half the fine stretch left before touchdown; locked any sooner,
-            # the lock would hold the stroke against the stop, a preload in the column that
-            # grew with the flight timestep. The other half lets the lock take over from the
-            # actuator's hold.
+            # Locked while still in the air, so that the whole robot strikes as one. descend()
+            # has just handed the stroke back to the stiff end stop and the actuator's hold;
+            # for half the fine stretch left before touchdown the stop settles under that
+            # hold, then the lock takes over from it. (Before coarse flight locked the stroke,
+            # this wait let the stop take back the penetration the coarse steps had allowed;
+            # now, locked at once, the load moves by 3e-5 at l = 1 m.)
             ring_out_end = sim.data.time + 0.5 * FLIGHT_FINE_STOP_TIMES * sim.time_scales.stop
             while sim.data.time < ring_out_end and sim.time_to_touchdown() > sim.dt:
                 self.step()

@@ -15,6 +15,7 @@ from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.logging import get_logger
 from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
@@ -216,11 +217,6 @@ class SimNode(Node):
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, KEPT_RESULTS)
         self._sim_clock = 0.0  # [s] sim time of all finished runs, so /clock never goes back
 
-        # MuJoCo's own warnings (a diverging run's "Nan, Inf or huge value in QACC") go to
-        # this node's log; its default handler wrote them to MUJOCO_LOG.TXT in the working
-        # directory. The run itself reads the warning counts and ends DIVERGED either way.
-        mujoco.set_mju_user_warning(
-            lambda text: self.get_logger().warning(f"MuJoCo: {text.strip()}"))
         self._runs: "queue.Queue[Optional[_Run]]" = queue.Queue()
         # wakes the executor when a run is over, so the goal awaiting it resumes
         self._run_over = self.create_guard_condition(lambda: None)
@@ -364,6 +360,12 @@ class SimNode(Node):
 
 
 def main(args=None) -> None:
+    # MuJoCo's own warnings (a diverging run's "Nan, Inf or huge value in QACC") go to the
+    # node's log; its default handler wrote them to MUJOCO_LOG.TXT in the working directory.
+    # The handler is process-wide, so it is set here, in the node's own process, not by every
+    # SimNode built. The run itself reads the warning counts and ends DIVERGED either way.
+    logger = get_logger("sim_node")
+    mujoco.set_mju_user_warning(lambda text: logger.warning(f"MuJoCo: {text.strip()}"))
     run_node(SimNode, args, make_executor=SingleThreadedExecutor,
              on_exit=lambda node: node.shutdown())
 
