@@ -4,7 +4,7 @@
   <name>jump_design_pkg</name>
   <version>0.1.0</version>
   <description>Design library (two-mass jumping model, paper eqs. 4-23) and the design-service node.</description>
-  <maintainer email="jump-stack@example.com">Jumping robot stack developers</maintainer>
+  <maintainer email="maintainers@users.noreply.twomassjumping.example">Twomassjumping maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>

@@ -4,7 +4,7 @@
   <name>jump_msgs_defs</name>
   <version>0.1.0</version>
   <description>Interfaces of the two-mass jumping robot stack: design service, jump action, state, result and verdict messages.</description>
-  <maintainer email="jump-stack@example.com">Jumping robot stack developers</maintainer>
+  <maintainer email="maintainers@users.noreply.twomassjumping.example">Twomassjumping maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <buildtool_depend>ament_cmake</buildtool_depend>

@@ -4,7 +4,7 @@
   <name>jump_sim_pkg</name>
   <version>0.1.0</version>
   <description>MuJoCo simulation of designed two-mass jumping robots, the jump monitor, the stack launcher and jumpctl.</description>
-  <maintainer email="jump-stack@example.com">Jumping robot stack developers</maintainer>
+  <maintainer email="maintainers@users.noreply.twomassjumping.example">Twomassjumping maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
@@ -21,8 +21,15 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <!-- MuJoCo has no Ubuntu package: rosdep installs it from PyPI (`pip install mujoco`). -->
   <exec_depend>python3-mujoco-pip</exec_depend>
+  <!-- MuJoCo's offscreen renderer (jumpctl jump \-\-render, MUJOCO_GL=osmesa); the rosdep key
+       installs libosmesa6-dev, which brings the libosmesa6 library. -->
+  <exec_depend>libosmesa6-dev</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>action_msgs</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+  <test_depend>domain_coordinator</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -10,4 +10,7 @@ export COLCON_CURRENT_PREFIX="$_jump_root/install"
 # shellcheck disable=SC1091
 . "$_jump_root/install/setup.bash"
 export MUJOCO_GL="${MUJOCO_GL:-osmesa}"
+# Discovery stays on this machine unless you open it on purpose: set
+# ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET (and a ROS_DOMAIN_ID of your own) before sourcing this.
+export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 unset _jump_root

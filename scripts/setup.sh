@@ -1,18 +1,56 @@
 #!/usr/bin/env bash
-# Set up the workspace: a .venv with the pinned ROS 2 Jazzy wheels, MuJoCo and tools, the wheels
-# mended for this interpreter, and a colcon build of the three packages. Idempotent: each stage
-# is skipped while its inputs (requirements.txt, the package sources) are unchanged.
+# Set up the workspace: the system packages it needs (below), a .venv with the pinned ROS 2 Jazzy
+# wheels, MuJoCo and tools, the wheels mended for this interpreter, and a colcon build of the
+# three packages. Idempotent: each stage is skipped while its inputs are unchanged.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 VENV="$ROOT/.venv"
 PYTHON="${PYTHON:-python3}"
 
+# System packages: what a fresh Debian or Ubuntu machine lacks for the steps below. Installed
+# with apt-get when this runs as root or may sudo without a password; otherwise setup stops
+# here, before any work, with the one command to run.
+#   python3-venv  the interpreter's venv/ensurepip (Debian splits them off python3)
+#   cmake, g++    colcon builds jump_msgs_defs' generated C/C++ type support
+#   libosmesa6    MuJoCo's offscreen renderer without a display (MUJOCO_GL=osmesa)
+missing=()
+"$PYTHON" -c 'import ensurepip, venv' 2>/dev/null || missing+=(python3-venv)
+command -v cmake >/dev/null 2>&1 || missing+=(cmake)
+command -v g++ >/dev/null 2>&1 || missing+=(g++)
+"$PYTHON" -c 'import ctypes.util, sys; sys.exit(ctypes.util.find_library("OSMesa") is None)' \
+  2>/dev/null || missing+=(libosmesa6)
+if [ ${#missing[@]} -gt 0 ]; then
+  if ! command -v apt-get >/dev/null 2>&1; then
+    echo "setup: missing system packages (Debian names): ${missing[*]}; install them, then run" \
+      "make again" >&2
+    exit 1
+  fi
+  if [ "$(id -u)" -eq 0 ]; then
+    sudo=()
+  elif command -v sudo >/dev/null 2>&1 && sudo -n true 2>/dev/null; then
+    sudo=(sudo -n)
+  else
+    echo "setup: missing system packages: ${missing[*]}. Run this, then make again:" >&2
+    echo "  sudo apt-get update && sudo apt-get install -y ${missing[*]}" >&2
+    exit 1
+  fi
+  echo "setup: installing system packages: ${missing[*]} (apt-get)" >&2
+  mkdir -p "$ROOT/log"
+  if ! { "${sudo[@]}" apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
+        "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"; } \
+      > "$ROOT/log/apt-get.log" 2>&1; then
+    tail -n 20 "$ROOT/log/apt-get.log" >&2
+    echo "setup: apt-get install ${missing[*]} failed; full log in log/apt-get.log" >&2
+    exit 1
+  fi
+fi
+
 hash_of() { cat "$@" | sha256sum | cut -c1-16; }
 
 req_hash=$(hash_of requirements.txt scripts/mend_ros_wheels.py)
 if [ "$(cat "$VENV/.jump-stamp" 2>/dev/null)" != "$req_hash" ]; then
-  echo "setup: creating $VENV and installing requirements.txt (about 30 s, 400 MB)" >&2
+  echo "setup: creating $VENV and installing requirements.txt (about 1 min and 600 MB on first use)" >&2
   [ -x "$VENV/bin/python" ] || "$PYTHON" -m venv "$VENV"
   mkdir -p "$ROOT/log"
   if ! "$VENV/bin/python" -m pip install --disable-pip-version-check -r requirements.txt \
@@ -28,15 +66,20 @@ fi
 src_hash=$( (echo "$req_hash"; find jump_msgs_defs jump_design_pkg jump_sim_pkg -type f \
   -not -path '*/__pycache__/*' -not -name '*.pyc' | LC_ALL=C sort | xargs sha256sum) | sha256sum | cut -c1-16)
 if [ "$(cat "$ROOT/install/.jump-stamp" 2>/dev/null)" != "$src_hash" ]; then
-  echo "setup: colcon build" >&2
+  echo "setup: colcon build of jump_msgs_defs, jump_design_pkg, jump_sim_pkg (first time about" \
+    "50 s, most of it jump_msgs_defs' generated interfaces)" >&2
   (
     export PATH="$VENV/bin:$PATH" VIRTUAL_ENV="$VENV"
     export AMENT_PREFIX_PATH="$VENV" CMAKE_PREFIX_PATH="$VENV"
     export Python3_EXECUTABLE="$VENV/bin/python"
+    # colcon's ament prefix-path extension expects every AMENT_PREFIX_PATH entry to be a
+    # colcon install with local_setup.* files and warns about the venv, which is a plain prefix
+    # (the wheels' share/ and lib/); CMake finds the packages there through the variables above.
+    export COLCON_EXTENSION_BLOCKLIST=colcon_core.prefix_path.ament
     colcon --log-base "$ROOT/log" build --base-paths "$ROOT" --build-base "$ROOT/build" \
       --install-base "$ROOT/install" --symlink-install \
       --cmake-args -DPython3_EXECUTABLE="$VENV/bin/python" -DBUILD_TESTING=OFF \
-      --event-handlers console_cohesion- status- summary+ >&2
+      --event-handlers console_cohesion- console_start_end+ summary+ >&2
   )
   echo "$src_hash" > "$ROOT/install/.jump-stamp"
 fi

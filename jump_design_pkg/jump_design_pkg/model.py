@@ -4,7 +4,7 @@ Every public function takes scalars or numpy arrays (broadcast together) and ret
 arrays, so a sweep over millions of designs is one call; for Python-float input it returns
 floats, computed with `math` (numpy's scalar arithmetic is several times slower, and the
 service answers one design at a time). The equations follow
-``shared/model/two-mass-model.md`` (the paper's typos fixed); equation numbers are the paper's.
+``docs/model.md`` (one consistent reading of the printed paper); equation numbers are the paper's.
 Units are SI throughout.
 """
 

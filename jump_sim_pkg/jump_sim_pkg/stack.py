@@ -27,6 +27,14 @@ def _ros_value(value) -> str:
     return str(value)
 
 
+def _node_environment() -> dict[str, str]:
+    """The environment of a started node: this one, with discovery on this machine unless the
+    caller opened it (ROS_AUTOMATIC_DISCOVERY_RANGE set to SUBNET, say)."""
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    return env
+
+
 class Stack:
     """Starts nodes as child processes and stops every one of them again."""
 
@@ -44,7 +52,7 @@ class Stack:
                 args += ["-p", f"{key}:={_ros_value(value)}"]
             self.processes[name] = subprocess.Popen(
                 args, stdin=subprocess.DEVNULL, stdout=self.log_file, stderr=self.log_file,
-                env=dict(os.environ, PYTHONUNBUFFERED="1"))
+                env=_node_environment())
         return self
 
     def dead(self) -> list[str]:

@@ -4,14 +4,17 @@ ros2 launch jump_sim_pkg jump_stack.launch.py [auto:=true]
 """
 
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument
-from launch.substitutions import LaunchConfiguration
+from launch.actions import DeclareLaunchArgument, SetEnvironmentVariable
+from launch.substitutions import EnvironmentVariable, LaunchConfiguration
 from launch_ros.actions import Node
 
 
 def generate_launch_description() -> LaunchDescription:
     auto = LaunchConfiguration("auto")
     return LaunchDescription([
+        # Discovery on this machine unless the caller's environment opens it (SUBNET, say).
+        SetEnvironmentVariable("ROS_AUTOMATIC_DISCOVERY_RANGE", EnvironmentVariable(
+            "ROS_AUTOMATIC_DISCOVERY_RANGE", default_value="LOCALHOST")),
         DeclareLaunchArgument("auto", default_value="false",
                               description="simulate every design the design node answers"),
         Node(package="jump_design_pkg", executable="design_node", name="design_node",
