@@ -20,6 +20,4 @@ def summary(seconds: list[float]) -> str:
 
 def robot_of(design: model.Design) -> RobotSpec:
     """The physical robot of a design from the library (jump_design_pkg.model), SI units."""
-    return RobotSpec(float(design.l), float(design.l_acc), float(design.d), float(design.m_b),
-                     float(design.m_l), float(design.F), float(design.k_leg),
-                     design.constants.g)
+    return RobotSpec.of_design(design)

@@ -15,6 +15,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/JumpVerdict.msg"
   "srv/ComputeDesign.srv"
   "action/SimulateJump.action"
+  "action/SimulateSweep.action"
   DEPENDENCIES builtin_interfaces std_msgs
 )
 

@@ -23,6 +23,7 @@ setup(
         'console_scripts': [
             'sim_node = jump_sim_pkg.sim_node:main',
             'monitor_node = jump_sim_pkg.monitor_node:main',
+            'sweep_node = jump_sim_pkg.sweep_node:main',
             'jump_stack = jump_sim_pkg.stack:main',
             'jumpctl = jump_sim_pkg.jumpctl:main',
         ],

@@ -12,10 +12,12 @@ import rclpy
 from jump_design_pkg.design_node import DesignNode
 from jump_sim_pkg.monitor_node import MonitorNode
 from jump_sim_pkg.sim_node import SimNode
+from jump_sim_pkg.sweep_node import SweepNode
 
 LAUNCH_FILE = (pathlib.Path(__file__).resolve().parents[1] / "jump_sim_pkg" / "launch"
                / "jump_stack.launch.py")
-NODE_CLASSES = {"design_node": DesignNode, "sim_node": SimNode, "monitor_node": MonitorNode}
+NODE_CLASSES = {"design_node": DesignNode, "sim_node": SimNode, "monitor_node": MonitorNode,
+                "sweep_node": SweepNode}
 
 
 def launched_nodes() -> list[dict]:
@@ -32,7 +34,7 @@ def launched_nodes() -> list[dict]:
     return nodes
 
 
-def test_the_launch_file_starts_the_three_nodes_by_installed_executables():
+def test_the_launch_file_starts_the_stack_s_nodes_by_installed_executables():
     nodes = launched_nodes()
     assert sorted(node["name"] for node in nodes) == sorted(NODE_CLASSES)
     installed = {(ep.dist.name.replace("-", "_"), ep.name): ep.value

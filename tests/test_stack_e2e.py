@@ -371,7 +371,7 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client)
         assert stack_client.stack_ready(READY), "jumpctl up did not bring the stack up"
         children = subprocess.run(["pgrep", "-P", str(up.pid)], capture_output=True,
                                   text=True).stdout.split()
-        assert len(children) == 3, children  # design, sim and monitor node processes
+        assert len(children) == 4, children  # design, sim, monitor and sweep node processes
         d = design(stack_client)
         assert stack_client.simulate(d, SimSettings()).success
         up.send_signal(signal.SIGINT)

@@ -23,7 +23,7 @@ from rclpy.task import Future
 
 from jump_msgs_defs.srv import ComputeDesign
 
-from jump_design_pkg.design_node import DESIGN_SERVICE
+from jump_design_pkg.wire import DESIGN_SERVICE
 
 RESEND_AFTER = 1.0  # a design request still unanswered after this is sent again [s]
 # How often a wait for a peer (a service, an action server, a monitor) looks again [s].

@@ -6,33 +6,16 @@ from __future__ import annotations
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import DesignConstants
 
-from jump_design_pkg import model
+from jump_design_pkg import model, quantities
 
 # Design message field -> model.Design attribute (which is also the JSON key).
-DESIGN_FIELDS: dict[str, str] = {
-    "jump_rate": "J_hat", "mass_rate": "m_hat", "force_mass_rate": "F_hat",
-    "loss_coefficient": "e_los", "actuator_mass_ratio": "rho_act", "leg_length": "l",
-    "stroke": "l_acc", "leg_diameter": "d", "body_mass": "m_b", "leg_mass": "m_l",
-    "frame_mass": "m_fra", "actuator_mass": "m_act", "total_mass": "M", "force": "F",
-    "design_load": "P", "buckling_load": "P_buc", "leg_axial_stiffness": "k_leg",
-    "stroke_velocity": "v_acc", "jump_velocity": "v_jum", "predicted_h_max": "h_max",
-    "stroke_time": "t_acc", "peak_power": "power_peak", "energy": "energy",
-    "specific_power": "specific_power",
-}
+DESIGN_FIELDS: dict[str, str] = {q.field: q.key for q in quantities.DESIGN}
 
 # DesignConstants field -> JSON key (E is upper case in the model's notation).
-CONSTANT_KEYS: dict[str, str] = {"k_loa": "k_loa", "k_act": "k_act", "n": "n",
-                                 "rho_fra": "rho_fra", "e": "E", "lacc_ratio": "lacc_ratio",
-                                 "g": "g"}
+CONSTANT_KEYS: dict[str, str] = {q.field: q.key for q in quantities.CONSTANTS}
 
 # Units of the JSON keys, for tables.
-UNITS: dict[str, str] = {
-    "J_hat": "-", "m_hat": "-", "F_hat": "-", "e_los": "-", "rho_act": "-", "l": "m",
-    "l_acc": "m", "d": "m", "m_b": "kg", "m_l": "kg", "m_fra": "kg", "m_act": "kg", "M": "kg",
-    "F": "N", "P": "N", "P_buc": "N", "k_leg": "N/m", "v_acc": "m/s", "v_jum": "m/s",
-    "h_max": "m", "t_acc": "s", "power_peak": "W", "energy": "J", "specific_power": "W/kg",
-    **{key: model.CONSTANT_UNITS[field] for field, key in CONSTANT_KEYS.items()},
-}
+UNITS: dict[str, str] = quantities.UNITS
 
 
 def constants_from_msg(msg: DesignConstants, defaults: model.Constants) -> model.Constants:
@@ -54,6 +37,19 @@ def fill_design_msg(msg: DesignMsg, design: model.Design, objective: int,
         setattr(msg.constants, field, float(getattr(design.constants, field)))
     for field, attr in DESIGN_FIELDS.items():
         setattr(msg, field, float(getattr(design, attr)))
+    return msg
+
+
+def design_msg_from_report(report: dict) -> DesignMsg:
+    """The Design message of a design's JSON object (quantities.design_report); a refused
+    design's object, which has only its id, gives zeros."""
+    msg = DesignMsg(design_id=report["design_id"],
+                    mass_rate_optimal=bool(report.get("mass_rate_optimal", False)),
+                    mass_rate_objective=int(report.get("mass_rate_objective", 0)))
+    for q in quantities.DESIGN:
+        setattr(msg, q.field, float(report.get(q.key, 0.0)))
+    for q in quantities.CONSTANTS:
+        setattr(msg.constants, q.field, float(report.get(q.key, 0.0)))
     return msg
 
 

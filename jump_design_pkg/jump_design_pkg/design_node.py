@@ -12,12 +12,11 @@ from rclpy.node import Node
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.srv import ComputeDesign
 
-from jump_design_pkg import convert, model
-from jump_design_pkg.qos import LATCHED_DESIGN
+from jump_design_pkg import convert, model, quantities
+from jump_design_pkg.wire import DESIGN_QOS, DESIGN_SERVICE, DESIGN_TOPIC
 from jump_design_pkg.runtime import run_node
 
-DESIGN_SERVICE = "/jump/compute_design"
-DESIGN_TOPIC = "/jump/design"
+_CONSTANT_UNITS = {q.field: q.unit for q in quantities.CONSTANTS}
 
 
 def new_design_id() -> str:
@@ -38,7 +37,7 @@ class DesignNode(Node):
         self.add_on_set_parameters_callback(self._check_parameters)
         self._constants = self._read_constants()
         self.add_post_set_parameters_callback(self._on_parameters_set)
-        self._publisher = self.create_publisher(DesignMsg, DESIGN_TOPIC, LATCHED_DESIGN)
+        self._publisher = self.create_publisher(DesignMsg, DESIGN_TOPIC, DESIGN_QOS)
         # Designs answered but not yet published. The service callback only queues them and
         # triggers this guard, so the response goes out first; the same executor publishes
         # them right after (one thread, so the deque needs no lock beyond its own atomicity).
@@ -52,7 +51,7 @@ class DesignNode(Node):
         for param in params:
             if param.name in model.CONSTANT_RANGES and not isinstance(param.value, float):
                 return SetParametersResult(successful=False, reason=(
-                    f"{param.name}: must be a floating-point number [{model.CONSTANT_UNITS[param.name]}]"))
+                    f"{param.name}: must be a floating-point number [{_CONSTANT_UNITS[param.name]}]"))
         return SetParametersResult(successful=True)
 
     def _read_constants(self) -> model.Constants:

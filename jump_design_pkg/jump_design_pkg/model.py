@@ -48,11 +48,6 @@ CONSTANT_RANGES: dict[str, tuple[float, float]] = {
     "g": (1e-3, 1e3),
 }
 
-CONSTANT_UNITS: dict[str, str] = {
-    "k_loa": "-", "k_act": "-", "n": "-", "rho_fra": "kg/m^3", "e": "N/m^2",
-    "lacc_ratio": "-", "g": "m/s^2",
-}
-
 CONSTANT_DESCRIPTIONS: dict[str, str] = {
     "k_loa": "load factor, design load P = k_loa*m_b*g (weight magnification x safety factor) [-]",
     "k_act": "designer's actuator constant of eq. (17); needs m_hat*(m_hat+1) < k_act [-]",

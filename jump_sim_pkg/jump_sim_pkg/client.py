@@ -9,13 +9,12 @@ from typing import Optional
 from rclpy.action import ActionClient
 
 from jump_design_pkg.client import DesignClient, poll_until
-from jump_design_pkg.qos import KEPT_VERDICTS
-from jump_msgs_defs.action import SimulateJump
+from jump_design_pkg.wire import (RESULT_TOPIC, SIMULATE_ACTION, SWEEP_ACTION, VERDICT_QOS,
+                                  VERDICT_TOPIC)
+from jump_msgs_defs.action import SimulateJump, SimulateSweep
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpVerdict, SimSettings
 
-from jump_sim_pkg.monitor_node import VERDICT_TOPIC
-from jump_sim_pkg.sim_node import ACTION_NAME, RESULT_TOPIC
 
 
 class _SerialActionClient(ActionClient):
@@ -54,11 +53,13 @@ class StackClient(DesignClient):
 
     def __init__(self, name: str = "jump_client") -> None:
         super().__init__(name, background=True)  # verdicts arrive while nobody waits
-        self._action = _SerialActionClient(self.node, SimulateJump, ACTION_NAME)
+        self._action = _SerialActionClient(self.node, SimulateJump, SIMULATE_ACTION)
         self._verdicts: dict[str, JumpVerdict] = {}
         self._verdict_arrived = threading.Condition()
         self._verdict_sub = self.node.create_subscription(JumpVerdict, VERDICT_TOPIC,
-                                                          self._on_verdict, KEPT_VERDICTS)
+                                                          self._on_verdict, VERDICT_QOS)
+        self._sweep: Optional[ActionClient] = None  # made on the first sweep()
+        self.last_sweep_goal = None  # the goal handle of the sweep under way (to cancel it)
 
     def _on_verdict(self, verdict: JumpVerdict) -> None:
         with self._verdict_arrived:
@@ -97,6 +98,25 @@ class StackClient(DesignClient):
         result_future = handle.get_result_async()
         if not self.wait(result_future, timeout_sec):
             handle.cancel_goal_async()
+            return None
+        return result_future.result().result
+
+    def sweep(self, goal: SimulateSweep.Goal, on_feedback=None,
+              timeout_sec: float = 3600.0) -> Optional[SimulateSweep.Result]:
+        """Send a SimulateSweep goal and wait for its result; on_feedback(feedback) gets each
+        row's progress. None when no sweep node accepted it or no result came in time."""
+        if self._sweep is None:
+            self._sweep = _SerialActionClient(self.node, SimulateSweep, SWEEP_ACTION)
+            if not poll_until(self._sweep.server_is_ready, 10.0, self.context):
+                return None
+        callback = (lambda msg: on_feedback(msg.feedback)) if on_feedback else None
+        goal_future = self._sweep.send_goal_async(goal, feedback_callback=callback)
+        if not self.wait(goal_future, 10.0) or not goal_future.result().accepted:
+            return None
+        self.last_sweep_goal = goal_future.result()
+        result_future = self.last_sweep_goal.get_result_async()
+        if not self.wait(result_future, timeout_sec):
+            self.last_sweep_goal.cancel_goal_async()
             return None
         return result_future.result().result
 

@@ -6,13 +6,11 @@ import math
 import operator
 
 from jump_msgs_defs.msg import Design as DesignMsg
-from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
+from jump_msgs_defs.msg import JumpResult, JumpState, JumpVerdict, SimSettings
 
-from jump_sim_pkg.jump import JumpOutcome, Landing, Sample
-from jump_sim_pkg.robot import RobotSpec
+from jump_sim_pkg.outcome import JumpOutcome, Sample
+from jump_sim_pkg.report import LANDING_LABELS, MEASURED_KEYS, sim_report
 
-LANDING_NAMES = {"none": Landing.NONE, "brake": Landing.BRAKE, "locked": Landing.LOCKED}
-LANDING_LABELS = {int(mode): name for name, mode in LANDING_NAMES.items()}
 
 # Fields of the Design message the robot is built from, and the RobotSpec field each fills.
 _ROBOT_FIELDS = {"leg_length": "leg_length", "stroke": "stroke", "leg_diameter": "leg_diameter",
@@ -20,8 +18,9 @@ _ROBOT_FIELDS = {"leg_length": "leg_length", "stroke": "stroke", "leg_diameter":
                  "leg_axial_stiffness": "axial_stiffness"}
 
 
-def robot_from_design(design: DesignMsg) -> RobotSpec:
-    """The physical robot of a Design message; ValueError names the first bad field."""
+def robot_from_design(design: DesignMsg):
+    """The physical RobotSpec of a Design message; ValueError names the first bad field."""
+    from jump_sim_pkg.robot import RobotSpec  # MuJoCo: only the sim node builds robots
     values = {}
     for field, spec_field in _ROBOT_FIELDS.items():
         value = float(getattr(design, field))
@@ -53,43 +52,39 @@ def state_msg(sample: Sample, design_id: str, stamp, msg: JumpState | None = Non
 
 def result_msg(outcome: JumpOutcome, design: DesignMsg) -> JumpResult:
     """A JumpResult message from a run's outcome and the design it simulated."""
-    p_buc = float(design.buckling_load)
+    report = sim_report(outcome, float(design.stroke), float(design.buckling_load))
+    return result_msg_from_report(report, design, int(outcome.landing))
 
-    def margin(load: float) -> float:
-        return p_buc / load if load > 0.0 and math.isfinite(p_buc) else 0.0
 
-    settings = SimSettings(force_scale=outcome.force_scale, timestep=outcome.timestep,
-                           flight_timestep=outcome.flight_timestep,
-                           landing_mode=int(outcome.landing),
-                           contact_stiffness=outcome.contact_stiffness,
-                           stop_stiffness=outcome.stop_stiffness,
-                           contact_damping_ratio=outcome.damping_ratio,
-                           max_sim_time=outcome.max_sim_time)
-    stroke = float(design.stroke)
-    return JumpResult(
-        design_id=design.design_id, status=int(outcome.status), message=outcome.message,
-        design=design, settings=settings, h_max=outcome.h_max,
-        jump_rate=outcome.h_max / stroke if stroke > 0.0 else 0.0,
-        v_liftoff=outcome.v_liftoff, v_stroke_end=outcome.v_stroke_end, e_los=outcome.e_los,
-        peak_leg_load_stroke=outcome.peak_leg_load_stroke,
-        peak_leg_load_landing=outcome.peak_leg_load_landing,
-        leg_load_margin_stroke=margin(outcome.peak_leg_load_stroke),
-        leg_load_margin_landing=margin(outcome.peak_leg_load_landing),
-        t_stroke_start=outcome.t_stroke_start, t_catch=outcome.t_catch,
-        t_liftoff=outcome.t_liftoff, t_apex=outcome.t_apex, t_touchdown=outcome.t_touchdown,
-        t_settled=outcome.t_settled, steps=outcome.steps, flight_steps=outcome.flight_steps,
-        sim_time=outcome.sim_time, wall_time=outcome.wall_time,
-        mujoco_version=outcome.mujoco_version)
+def result_msg_from_report(report: dict, design: DesignMsg, landing_mode: int = 0) -> JumpResult:
+    """A JumpResult message from a run's JSON object (report.sim_report, or a sweep row's
+    "sim", which for a refused design has only status, message and counts)."""
+    s = report.get("settings", {})
+    settings = SimSettings(force_scale=s.get("force_scale", 0.0),
+                           timestep=s.get("timestep", 0.0),
+                           flight_timestep=s.get("flight_timestep", 0.0),
+                           landing_mode=landing_mode,
+                           contact_stiffness=s.get("contact_stiffness", 0.0),
+                           stop_stiffness=s.get("stop_stiffness", 0.0),
+                           contact_damping_ratio=s.get("contact_damping_ratio", 0.0),
+                           max_sim_time=s.get("max_sim_time", 0.0))
+    fields = {key: report[key] for key in MEASURED_KEYS if key in report}
+    if fields["status"] < 0:  # a sweep's row that never ran (its Dask task failed)
+        fields["status"] = JumpResult.STATUS_REJECTED  # and its message says why
+    return JumpResult(design_id=design.design_id, design=design, settings=settings, **fields)
+
+
+def verdict_msg(design_id: str, values: dict) -> JumpVerdict:
+    """A JumpVerdict message from verdict.judge's dict (or any subset of its keys)."""
+    verdict = JumpVerdict(design_id=design_id)
+    for key, value in values.items():
+        setattr(verdict, key, value)
+    return verdict
 
 
 def result_to_dict(result: JumpResult) -> dict:
-    """The measured part of a JumpResult as a JSON-ready dict, SI units."""
-    keys = ["status", "message", "h_max", "jump_rate", "v_liftoff", "v_stroke_end", "e_los",
-            "peak_leg_load_stroke", "peak_leg_load_landing", "leg_load_margin_stroke",
-            "leg_load_margin_landing", "t_stroke_start", "t_catch", "t_liftoff", "t_apex",
-            "t_touchdown", "t_settled", "steps", "flight_steps", "sim_time", "wall_time",
-            "mujoco_version"]
-    out = {key: getattr(result, key) for key in keys}
+    """The measured part of a JumpResult as a JSON-ready dict, SI units (sim_report's keys)."""
+    out = {key: getattr(result, key) for key in MEASURED_KEYS}
     s = result.settings
     out["settings"] = {"force_scale": s.force_scale, "timestep": s.timestep,
                        "flight_timestep": s.flight_timestep,

@@ -1,15 +1,18 @@
 """`make demo`: the paper's design example (J = 0.92, m^ = 1.9, Table II) at l = 0.01, 0.1, 1 m,
-designed by the design node, jumped by the sim node, judged by the monitor."""
+designed by the design node, jumped by the sim node, judged by the monitor; then the paper's
+Fig. 5 by simulation, a sweep of 20 leg lengths on a local Dask cluster."""
 
 from __future__ import annotations
 
 import argparse
+import pathlib
 import sys
 
 from jump_sim_pkg.client import StackClient
 from jump_sim_pkg.jumpctl import run_jump_call, stack_for_call
 
 LEG_LENGTHS = (0.01, 0.1, 1.0)  # [m]
+FIGURE_DIR = pathlib.Path("out/plots")
 
 
 def main(argv=None) -> int:
@@ -41,6 +44,14 @@ def main(argv=None) -> int:
           "shock absorber (brake), ground contact and end stop at the leg's stiffness E*A/l.")
     print("The paper's E = 6.9e11 N/m^2 is Table II as printed; the landing loads show a leg "
           "sized for k_loa*m_b*g alone does not survive a rigid-ground landing.")
+    from jump_sim_pkg.sweep import summary
+    from jump_sim_pkg.sweep_figures import write_figure
+    path, fig_rows = write_figure(5, FIGURE_DIR)
+    fig = summary(fig_rows, 0.0)
+    all_passed &= fig["failed"] == 0
+    print(f"Fig. 5 by simulation: {fig['rows']} leg lengths from 0.01 to 1 m, {fig['passed']} "
+          f"passed, worst |h_max error| {100 * fig['worst_abs_h_max_rel_error']:.4f} %: "
+          f"{path.resolve()}")
     return 0 if all_passed else 1
 
 

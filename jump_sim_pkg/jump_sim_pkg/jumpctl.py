@@ -2,6 +2,8 @@
 
   jumpctl design --jump-rate J --leg-length L [--mass-rate M] [--set NAME=VALUE ...] [--json]
   jumpctl jump   --jump-rate J --leg-length L [--mass-rate M] [--force-scale S] [--json]
+  jumpctl sweep  --jump-rate V --leg-length V [--mass-rate V] [--workers N] [--out FILE.csv]
+  jumpctl sweep  --figure 5|8 [--out DIR]
   jumpctl up     [--auto]
   jumpctl plot   [--out DIR]
 
@@ -21,28 +23,19 @@ import sys
 from typing import Optional
 
 from jump_design_pkg import convert as design_convert
+from jump_design_pkg import quantities
 from jump_msgs_defs.msg import JumpResult, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
 
 EXIT_OK, EXIT_FAILED, EXIT_REFUSED = 0, 1, 2
+LANDING_CHOICES = ("brake", "locked", "none")  # report.LANDING_NAMES (test_jumpctl pins them)
 DISCOVERY_WAIT = 1.0  # how long a running stack has to answer before one is started [s]
 START_WAIT = 20.0  # how long a started node may take to come up [s]
 
 _CONSTANT_FIELDS = {key: field for field, key in design_convert.CONSTANT_KEYS.items()}
 
 # Rows of the design table: (key, label)
-DESIGN_ROWS = [
-    ("J_hat", "jump rate J^"), ("m_hat", "mass rate m^"), ("F_hat", "force mass rate F^"),
-    ("l", "leg length l"), ("l_acc", "stroke l_acc"), ("d", "leg diameter d"),
-    ("M", "total mass M"), ("m_b", "body mass m_b"), ("m_l", "leg mass m_l"),
-    ("m_fra", "frame mass m_fra"), ("m_act", "actuator mass m_act"),
-    ("rho_act", "actuator mass ratio rho_act"), ("e_los", "loss coefficient e_los"),
-    ("F", "actuator force F"), ("P", "design load P"), ("P_buc", "buckling load P_buc"),
-    ("k_leg", "leg axial stiffness EA/l"), ("v_acc", "stroke-end speed v_acc"),
-    ("v_jum", "lift-off speed v_jum"), ("h_max", "predicted h_max"),
-    ("t_acc", "stroke time t_acc"), ("power_peak", "peak power F v_acc"),
-    ("energy", "energy per jump F l_acc"), ("specific_power", "power per actuator mass"),
-]
+DESIGN_ROWS = [(q.key, q.label) for q in quantities.DESIGN]
 
 
 class Refused(Exception):
@@ -178,7 +171,7 @@ def jump_table(report: dict) -> str:
 def run_jump_call(client, args) -> tuple[int, dict]:
     """Design, simulate and judge one jump through a ready stack; (exit status, report)."""
     response = call_design(client, design_request(args))
-    from jump_sim_pkg.convert import LANDING_NAMES
+    from jump_sim_pkg.report import LANDING_NAMES
     landing = (SimSettings.LANDING_DEFAULT if args.landing is None
                else int(LANDING_NAMES[args.landing]))
     settings = SimSettings(force_scale=args.force_scale or 0.0, landing_mode=landing)
@@ -211,6 +204,147 @@ def cmd_jump(args) -> int:
         render_jump(report, args.render)
         print(f"rendered {args.render}", file=sys.stderr)
     return status
+
+
+def _grid_arg(option: str, text: Optional[str]) -> list[float]:
+    from jump_sim_pkg.sweep import grid_values
+    if text is None:
+        return []
+    try:
+        return grid_values(text)
+    except ValueError as error:
+        raise Refused(f"{option}: {error}") from None
+
+
+def _finite_or_none(value):
+    """JSON has no NaN or infinity: a figure that does not exist (a refused design's) is null."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {key: _finite_or_none(item) for key, item in value.items()}
+    return value
+
+
+def _progress(total: int, label: str):
+    from tqdm import tqdm
+    return tqdm(total=total, desc=label, unit="design", file=sys.stderr, mininterval=0.5,
+                dynamic_ncols=True)
+
+
+def _check_out_file(path: Optional[str], suffix: str) -> None:
+    """Refuse an output file that cannot be written, before any work is done."""
+    import pathlib
+    if path is None:
+        return
+    target = pathlib.Path(path)
+    if not path or target.is_dir():
+        raise Refused(f"--out {path!r}: must name a file, not a folder")
+    if target.suffix.lower() != suffix:
+        raise Refused(f"--out {path!r}: must end in {suffix}")
+    if not target.parent.is_dir():
+        raise Refused(f"--out {path!r}: folder {str(target.parent)!r} does not exist")
+
+
+def cmd_sweep(args) -> int:
+    import csv
+    import os
+    import pathlib
+    import time
+    from jump_sim_pkg import sweep
+    scheduler = args.scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
+    if args.workers is not None and args.workers < 1:
+        raise Refused(f"--workers: must be >= 1, got {args.workers}")
+    if args.figure is not None:
+        return _sweep_figure(args, scheduler)
+    _check_out_file(args.out, ".csv")
+    request = design_request(argparse.Namespace(jump_rate=None, leg_length=1.0, mass_rate=None,
+                                                set=args.set))
+    from jump_design_pkg import model
+    constants = design_convert.constants_from_msg(request.constants, model.Constants())
+    if args.leg_length is None:
+        raise Refused("--leg-length: required")
+    grid = sweep.Grid(leg_length=_grid_arg("--leg-length", args.leg_length),
+                      jump_rate=_grid_arg("--jump-rate", args.jump_rate),
+                      force_mass_rate=_grid_arg("--force-mass-rate", args.force_mass_rate),
+                      mass_rate=_grid_arg("--mass-rate", args.mass_rate) or [0.0],
+                      force_scale=_grid_arg("--force-scale", args.force_scale) or [1.0])
+    from jump_sim_pkg.report import LANDING_NAMES
+    config = sweep.DEFAULT_CONFIG
+    if args.landing is not None:
+        import dataclasses
+        config = dataclasses.replace(config, landing=LANDING_NAMES[args.landing])
+    settings = sweep.SweepSettings(constants=constants, config=config)
+    try:
+        points = grid.points()
+        settings.check()
+    except sweep.GridError as error:
+        raise Refused(str(error)) from None
+    workers = args.workers
+    if workers is None and scheduler is None and len(points) <= sweep.IN_PROCESS_ROWS:
+        workers = 1  # a cluster costs more to start than a handful of jumps take
+    start = time.perf_counter()
+    with _progress(len(points), "sweep") as bar:
+        rows = sweep.run_sweep(points, settings, workers=workers, scheduler=scheduler,
+                               on_row=lambda row: bar.update(1))
+    wall = time.perf_counter() - start
+    out = open(args.out, "w", newline="") if args.out else sys.stdout
+    try:
+        if args.json:
+            for row in rows:
+                print(json.dumps(_finite_or_none({key: row[key] for key in
+                                                  ("design", "sim", "verdict")})), file=out)
+        else:
+            writer = csv.writer(out)
+            writer.writerow(sweep.header())
+            writer.writerows(sweep.table_row(row) for row in rows)
+    finally:
+        if out is not sys.stdout:
+            out.close()
+    print(_summary_line(sweep.summary(rows, wall), args.out), file=sys.stderr)
+    return EXIT_OK if all(row["verdict"]["passed"] for row in rows) else EXIT_FAILED
+
+
+def _percent(fraction: float) -> str:
+    return f"{100 * fraction:.4f} %" if math.isfinite(fraction) else "none (no jump measured)"
+
+
+def _summary_line(summary: dict, out: Optional[str]) -> str:
+    margin = summary["worst_landing_margin"]
+    landing = (f"worst landing margin {margin:.4g}" if math.isfinite(margin)
+               else "no landing loads")
+    return (f"sweep: {summary['rows']} rows, {summary['passed']} passed, {summary['failed']} "
+            f"failed; worst |h_max error| {_percent(summary['worst_abs_h_max_rel_error'])}, "
+            f"{landing}; "
+            f"{summary['wall_time']:.2f} s" + (f"; table in {out}" if out else ""))
+
+
+def _sweep_figure(args, scheduler: Optional[str]) -> int:
+    import pathlib
+    import time
+    from jump_sim_pkg import sweep, sweep_figures
+    from jump_sim_pkg.jump import Status
+    if args.figure not in sweep_figures.FIGURES:
+        raise Refused(f"--figure: one of {sorted(sweep_figures.FIGURES)}, got {args.figure}")
+    out_dir = pathlib.Path(args.out or "out/plots")
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise Refused(f"--out {str(out_dir)!r}: cannot make that folder: {error.strerror}") \
+            from None
+    total = len(sweep_figures.FIGURES[args.figure][1]())
+    start = time.perf_counter()
+    with _progress(total, f"Fig. {args.figure}") as bar:
+        path, rows = sweep_figures.write_figure(args.figure, out_dir, args.workers, scheduler,
+                                                on_row=lambda row: bar.update(1))
+    print(_summary_line(sweep.summary(rows, time.perf_counter() - start), None),
+          file=sys.stderr)
+    print(path)
+    # The prediction held where the row passed, and where the equations say the robot cannot
+    # jump (J <= 0) and MuJoCo kept it on the ground.
+    held = all(row["verdict"]["passed"] or (row["sim"]["status"] == Status.NO_JUMP
+                                            and row["design"].get("J_hat", 1.0) <= 0.0)
+               for row in rows)
+    return EXIT_OK if held else EXIT_FAILED
 
 
 def cmd_up(args) -> int:
@@ -250,10 +384,39 @@ def build_parser() -> argparse.ArgumentParser:
     design_args(p)
     p.add_argument("--force-scale", type=_number, default=None,
                    help="the actuator delivers force_scale * F [-] (default: the node's, 1)")
-    p.add_argument("--landing", choices=["brake", "locked", "none"], default=None,
+    p.add_argument("--landing", choices=LANDING_CHOICES, default=None,
                    help="landing model (default: the sim node's parameter, brake)")
     p.add_argument("--render", metavar="FILE.png", help="also write a filmstrip and a plot")
     p.set_defaults(func=cmd_jump)
+
+    p = sub.add_parser(
+        "sweep", help="design, simulate and judge a grid of designs (CSV or JSON lines)",
+        description="Each of --jump-rate, --force-mass-rate, --leg-length, --mass-rate and "
+                    "--force-scale takes a number, a comma list (0.4,2) or a range "
+                    "START:STOP:COUNT[:lin|:log] (lin by default); the grid is their product. "
+                    "Runs on a local Dask cluster (one worker per core), on --scheduler ADDR "
+                    "(or $DASK_SCHEDULER_ADDRESS), or in this process with --workers 1. "
+                    "Exit 0 when every row passed, 1 when any failed, 2 when refused.")
+    p.add_argument("--jump-rate", metavar="V", help="J^ values [-]")
+    p.add_argument("--force-mass-rate", metavar="V", help="instead of --jump-rate: F^ values [-]")
+    p.add_argument("--leg-length", metavar="V", help="l values [m]")
+    p.add_argument("--mass-rate", metavar="V", help="m^ values [-]; 0 or omitted: the optimum")
+    p.add_argument("--force-scale", metavar="V", help="force_scale values [-] (default 1)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="a design constant for every row: " + " ".join(_CONSTANT_FIELDS))
+    p.add_argument("--landing", choices=LANDING_CHOICES, default=None,
+                   help="landing model (default brake)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="local Dask workers (default: one per core); 1 = in this process")
+    p.add_argument("--scheduler", metavar="ADDR", default=None,
+                   help="an existing Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--out", metavar="FILE.csv",
+                   help="write the table here (with --figure: the folder of the PNG)")
+    p.add_argument("--json", action="store_true",
+                   help="one JSON object per row, as `jumpctl jump --json` prints")
+    p.add_argument("--figure", type=int, choices=[5, 8], default=None,
+                   help="the paper's Fig. 5 or Fig. 8 by simulation (PNG into --out DIR)")
+    p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("up", help="run the whole stack in the foreground until Ctrl-C")
     p.add_argument("--auto", action="store_true", help="simulate every design answered")

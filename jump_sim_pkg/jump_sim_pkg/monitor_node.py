@@ -10,18 +10,16 @@ from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.node import Node
 
 from jump_design_pkg.convert import design_msg_to_dict
-from jump_design_pkg.design_node import DESIGN_TOPIC
-from jump_design_pkg.qos import (KEPT_RESULTS, KEPT_VERDICTS, LATCHED_DESIGN, PHASE_EVENTS,
-                                 RELIABLE_EVENTS)
+from jump_design_pkg.wire import (DESIGN_QOS, DESIGN_TOPIC, DIAGNOSTICS_QOS,
+                                  DIAGNOSTICS_TOPIC, PHASE_QOS, PHASE_TOPIC, RESULT_QOS,
+                                  RESULT_TOPIC, VERDICT_QOS, VERDICT_TOPIC)
 from jump_design_pkg.runtime import run_node
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpResult, JumpState, JumpVerdict
 
-from jump_sim_pkg.convert import result_to_dict
-from jump_sim_pkg.sim_node import PHASE_TOPIC, RESULT_TOPIC
+from jump_sim_pkg.convert import result_to_dict, verdict_msg
 from jump_sim_pkg.verdict import Tolerances, judge
 
-VERDICT_TOPIC = "/jump/verdict"
 KEPT_DESIGNS = 10000  # designs remembered for pairing, oldest forgotten first [-]
 
 
@@ -46,11 +44,12 @@ class MonitorNode(Node):
         # phase event of theirs that arrives after the result (the two topics are not ordered)
         # must not re-arm a deadline. A new run starts CROUCHED.
         self._finished: "collections.OrderedDict[str, None]" = collections.OrderedDict()
-        self._verdict_pub = self.create_publisher(JumpVerdict, VERDICT_TOPIC, KEPT_VERDICTS)
-        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", RELIABLE_EVENTS)
-        self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, LATCHED_DESIGN)
-        self.create_subscription(JumpState, PHASE_TOPIC, self._on_phase, PHASE_EVENTS)
-        self.create_subscription(JumpResult, RESULT_TOPIC, self._on_result, KEPT_RESULTS)
+        self._verdict_pub = self.create_publisher(JumpVerdict, VERDICT_TOPIC, VERDICT_QOS)
+        self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
+                                               DIAGNOSTICS_QOS)
+        self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, DESIGN_QOS)
+        self.create_subscription(JumpState, PHASE_TOPIC, self._on_phase, PHASE_QOS)
+        self.create_subscription(JumpResult, RESULT_TOPIC, self._on_result, RESULT_QOS)
         self.create_timer(0.1, self._check_missing)
         self.get_logger().info(f"checking {RESULT_TOPIC} against {DESIGN_TOPIC}; "
                                f"verdicts on {VERDICT_TOPIC} and /diagnostics")
@@ -117,9 +116,7 @@ class MonitorNode(Node):
                               "(sim node gone or stuck?)"})
 
     def _publish(self, design_id: str, values: dict) -> None:
-        verdict = JumpVerdict(design_id=design_id)
-        for key, value in values.items():
-            setattr(verdict, key, value)
+        verdict = verdict_msg(design_id, values)
         verdict.header.stamp = self.get_clock().now().to_msg()
         self._verdict_pub.publish(verdict)
         if not verdict.passed:

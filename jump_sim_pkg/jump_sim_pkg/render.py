@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
-from jump_sim_pkg.convert import LANDING_NAMES  # noqa: E402
+from jump_sim_pkg.report import LANDING_NAMES  # noqa: E402
 from jump_sim_pkg.jump import JumpOutcome, SimConfig, run_jump  # noqa: E402
 from jump_sim_pkg.robot import RobotSpec  # noqa: E402
 

@@ -43,6 +43,14 @@ class RobotSpec:
     axial_stiffness: float  # leg axial stiffness E A / l [N/m]
     gravity: float  # g [m/s^2]
 
+    @classmethod
+    def of_design(cls, design) -> "RobotSpec":
+        """The physical robot of a scalar design of the library (jump_design_pkg.model.Design)."""
+        return cls(leg_length=float(design.l), stroke=float(design.l_acc),
+                   leg_diameter=float(design.d), body_mass=float(design.m_b),
+                   leg_mass=float(design.m_l), force=float(design.F),
+                   axial_stiffness=float(design.k_leg), gravity=float(design.constants.g))
+
     def check(self) -> None:
         """Raise ValueError naming the first field that is not finite and positive."""
         for field in dataclasses.fields(self):

@@ -21,8 +21,10 @@ from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from jump_design_pkg.design_node import DESIGN_TOPIC
-from jump_design_pkg.qos import KEPT_RESULTS, LATCHED_DESIGN, PHASE_EVENTS, SENSOR_STATE
+from jump_design_pkg.wire import (CLOCK_QOS, CLOCK_TOPIC, DESIGN_QOS, DESIGN_TOPIC,
+                                  JOINT_STATES_QOS, JOINT_STATES_TOPIC, PHASE_QOS, PHASE_TOPIC,
+                                  RESULT_QOS, RESULT_TOPIC, SIMULATE_ACTION, STATE_QOS,
+                                  STATE_TOPIC, SWEEP_ID_PREFIX)
 from jump_design_pkg.runtime import run_node
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import Design as DesignMsg
@@ -32,11 +34,8 @@ from jump_sim_pkg import convert
 from jump_sim_pkg.cdr import (ClockEncoder, JointStateEncoder, JumpStateEncoder,
                             split_stamp)
 from jump_sim_pkg.jump import Landing, Sample, SimConfig, Status, run_jump
+from jump_sim_pkg.report import LANDING_NAMES
 
-ACTION_NAME = "/jump/simulate"
-STATE_TOPIC = "/jump/state"
-PHASE_TOPIC = "/jump/phase"
-RESULT_TOPIC = "/jump/result"
 JOINT_NAMES = ("leg_z", "stroke")  # the MuJoCo joints, in /joint_states order
 # How long the action server keeps a finished goal's result for a client to fetch [s]. rclpy's
 # 900 s kept every goal of a sweep, and each goal cost the server more than the one before
@@ -207,14 +206,15 @@ class SimNode(Node):
         self.declare_parameter("max_sim_time", 0.0, _float_param(
             "sim time limit of one run [s]; 0 = from the robot's time scales", 0.0, 1e5))
         self.declare_parameter("auto_simulate", False, ParameterDescriptor(
-            description=f"simulate every design published on {DESIGN_TOPIC}"))
+            description=f"simulate every design published on {DESIGN_TOPIC} (but a sweep's "
+                        "rows, which the sweep node has jumped)"))
         self.add_on_set_parameters_callback(self._check_parameters)
 
-        self._joint_pub = self.create_publisher(JointState, "/joint_states", SENSOR_STATE)
-        self._state_pub = self.create_publisher(JumpState, STATE_TOPIC, SENSOR_STATE)
-        self._phase_pub = self.create_publisher(JumpState, PHASE_TOPIC, PHASE_EVENTS)
-        self._clock_pub = self.create_publisher(Clock, "/clock", SENSOR_STATE)
-        self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, KEPT_RESULTS)
+        self._joint_pub = self.create_publisher(JointState, JOINT_STATES_TOPIC, JOINT_STATES_QOS)
+        self._state_pub = self.create_publisher(JumpState, STATE_TOPIC, STATE_QOS)
+        self._phase_pub = self.create_publisher(JumpState, PHASE_TOPIC, PHASE_QOS)
+        self._clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, CLOCK_QOS)
+        self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RESULT_QOS)
         self._sim_clock = 0.0  # [s] sim time of all finished runs, so /clock never goes back
 
         self._runs: "queue.Queue[Optional[_Run]]" = queue.Queue()
@@ -222,19 +222,19 @@ class SimNode(Node):
         self._run_over = self.create_guard_condition(lambda: None)
         self._worker = threading.Thread(target=self._work, name="mujoco_runs", daemon=True)
         self._worker.start()
-        self._action = ActionServer(self, SimulateJump, ACTION_NAME, self._execute,
+        self._action = ActionServer(self, SimulateJump, SIMULATE_ACTION, self._execute,
                                     goal_callback=lambda _: GoalResponse.ACCEPT,
                                     cancel_callback=lambda _: CancelResponse.ACCEPT,
                                     result_timeout=RESULT_KEPT_FOR)
-        self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, LATCHED_DESIGN)
-        self.get_logger().info(f"serving {ACTION_NAME}; publishing {STATE_TOPIC}, {PHASE_TOPIC}, "
+        self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, DESIGN_QOS)
+        self.get_logger().info(f"serving {SIMULATE_ACTION}; publishing {STATE_TOPIC}, {PHASE_TOPIC}, "
                                f"{RESULT_TOPIC}, /joint_states, /clock")
 
     def _check_parameters(self, params) -> SetParametersResult:
         for param in params:
-            if param.name == "landing_mode" and param.value not in convert.LANDING_NAMES:
+            if param.name == "landing_mode" and param.value not in LANDING_NAMES:
                 return SetParametersResult(successful=False, reason=(
-                    f"landing_mode: must be one of {sorted(convert.LANDING_NAMES)}, "
+                    f"landing_mode: must be one of {sorted(LANDING_NAMES)}, "
                     f"got {param.value!r}"))
         return SetParametersResult(successful=True)
 
@@ -251,7 +251,7 @@ class SimNode(Node):
             return float(goal_value) if goal_value != 0.0 else self.get_parameter(name).value
 
         if settings.landing_mode == SimSettings.LANDING_DEFAULT:
-            landing = convert.LANDING_NAMES[self.get_parameter("landing_mode").value]
+            landing = LANDING_NAMES[self.get_parameter("landing_mode").value]
         elif settings.landing_mode in {int(mode) for mode in Landing}:
             landing = Landing(settings.landing_mode)
         else:
@@ -336,6 +336,8 @@ class SimNode(Node):
                                    result=result)
 
     def _on_design(self, design: DesignMsg) -> None:
+        if design.design_id.startswith(SWEEP_ID_PREFIX):
+            return  # a sweep's row: jumped by the sweep, its result follows on RESULT_TOPIC
         if self.get_parameter("auto_simulate").value:
             self._runs.put(_Run(design, SimSettings()))
 

@@ -1,7 +1,7 @@
-"""The whole stack as one command: design, sim and monitor nodes, each in its own process.
+"""The whole stack as one command: design, sim, monitor and sweep nodes, each in its own process.
 
 `jumpctl up` and `ros2 run jump_sim_pkg jump_stack` run it in the foreground until Ctrl-C; on a
-full ROS 2 install `ros2 launch jump_sim_pkg jump_stack.launch.py` starts the same three nodes.
+full ROS 2 install `ros2 launch jump_sim_pkg jump_stack.launch.py` starts the same nodes.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ NODES = {
     "design_node": "jump_design_pkg.design_node",
     "sim_node": "jump_sim_pkg.sim_node",
     "monitor_node": "jump_sim_pkg.monitor_node",
+    "sweep_node": "jump_sim_pkg.sweep_node",
 }
 
 

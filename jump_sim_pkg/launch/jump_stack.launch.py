@@ -1,4 +1,4 @@
-"""The jump stack on a full ROS 2 Jazzy install: design, sim and monitor nodes.
+"""The jump stack on a full ROS 2 Jazzy install: design, sim, monitor and sweep nodes.
 
 ros2 launch jump_sim_pkg jump_stack.launch.py [auto:=true]
 """
@@ -23,4 +23,6 @@ def generate_launch_description() -> LaunchDescription:
              parameters=[{"auto_simulate": auto}]),
         Node(package="jump_sim_pkg", executable="monitor_node", name="monitor_node",
              output="screen", parameters=[{"expect_every_design": auto}]),
+        Node(package="jump_sim_pkg", executable="sweep_node", name="sweep_node",
+             output="screen"),
     ])

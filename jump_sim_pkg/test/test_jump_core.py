@@ -14,11 +14,7 @@ from jump_sim_pkg.jump import (JumpSimulation, Landing, Phase, SimConfig, Status
 from jump_sim_pkg.robot import CONSTRAINT_IMPEDANCE, RobotSpec
 
 
-def robot_of(design: model.Design) -> RobotSpec:
-    return RobotSpec(leg_length=float(design.l), stroke=float(design.l_acc),
-                     leg_diameter=float(design.d), body_mass=float(design.m_b),
-                     leg_mass=float(design.m_l), force=float(design.F),
-                     axial_stiffness=float(design.k_leg), gravity=design.constants.g)
+robot_of = RobotSpec.of_design
 
 
 def designed(l, j_hat=0.92, m_hat=1.9) -> model.Design:

@@ -1,0 +1,125 @@
+"""The sweep's speed, side by side in one run (run by hand: `make bench`, or
+`python bench_sweep.py [--designs 1000]` after `source scripts/env.sh`).
+
+Designs drawn log-uniformly over l 1e-2..2 m, J^ 0.05..3, m^ 0.2..20 (seeded). Prints:
+1. the sweep's cost per design in this process against a bare loop of run_jump over the same
+   designs (designed beforehand): the sweep adds the design, the verdict and the row;
+2. designs per second on a local Dask cluster of 2 workers against 1 (clusters started before
+   the clock starts, so only the work and its scheduling are timed);
+3. N designs with the default sweep (local cluster started on demand, one worker per core), with
+   no landing and with the braked landing, cluster start included;
+4. MuJoCo steps per design by phase and microseconds per step.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import time
+
+import numpy as np
+
+from jump_design_pkg import model
+from jump_sim_pkg import sweep
+from jump_sim_pkg.jump import Landing, SimConfig, Status, run_jump
+from jump_sim_pkg.robot import RobotSpec
+
+NO_LANDING = SimConfig(sample_period=0.0, landing=Landing.NONE)
+BRAKED = SimConfig(sample_period=0.0, landing=Landing.BRAKE)
+
+
+def random_points(count: int, seed: int = 5) -> list[sweep.DesignPoint]:
+    rng = np.random.default_rng(seed)
+
+    def log_uniform(low, high):
+        return float(math.exp(rng.uniform(math.log(low), math.log(high))))
+
+    return [sweep.DesignPoint(leg_length=log_uniform(1e-2, 2.0), jump_rate=log_uniform(0.05, 3.0),
+                              mass_rate=log_uniform(0.2, 20.0)) for _ in range(count)]
+
+
+def bare_loop(points, config) -> tuple[float, list]:
+    designs = [model.solve_design(p.leg_length, jump_rate=p.jump_rate, mass_rate=p.mass_rate)[0]
+               for p in points]
+    robots = [RobotSpec.of_design(design) for design in designs]
+    start = time.perf_counter()
+    outcomes = [run_jump(robot, config) for robot in robots]
+    return time.perf_counter() - start, outcomes
+
+
+def timed_sweep(points, config, **where) -> tuple[float, list]:
+    start = time.perf_counter()
+    rows = sweep.run_sweep(points, sweep.SweepSettings(config=config), **where)
+    return time.perf_counter() - start, rows
+
+
+def overhead(points, config, repeats: int) -> None:
+    ratios = []
+    for _ in range(repeats):  # interleaved, so a noisy spell hits both
+        bare, _ = bare_loop(points, config)
+        swept, _ = timed_sweep(points, config, workers=1)
+        ratios.append(swept / bare)
+    print(f"1. sweep in this process / bare run_jump loop, {len(points)} designs, "
+          f"{repeats} interleaved repeats: median {statistics.median(ratios):.3f} "
+          f"(all: {', '.join(f'{r:.3f}' for r in ratios)}); bare {1e3 * bare / len(points):.1f} "
+          f"ms a design")
+
+
+def scaling(points, config) -> None:
+    from distributed import LocalCluster
+    rates = {}
+    for workers in (1, 2):
+        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                          dashboard_address=None) as cluster:
+            timed_sweep(points[:8], config, scheduler=cluster.scheduler_address)  # warm up
+            seconds, rows = timed_sweep(points, config, scheduler=cluster.scheduler_address)
+            rates[workers] = len(rows) / seconds
+    print(f"2. Dask LocalCluster, {len(points)} designs: 1 worker {rates[1]:.1f} designs/s, "
+          f"2 workers {rates[2]:.1f} designs/s: {rates[2] / rates[1]:.2f}x")
+
+
+def at_scale(points, label: str, config) -> list:
+    seconds, rows = timed_sweep(points, config)
+    statuses = {}
+    for row in rows:
+        name = Status(row["sim"]["status"]).name if row["sim"]["status"] >= 0 else "ERROR"
+        statuses[name] = statuses.get(name, 0) + 1
+    print(f"3. {len(points)} designs, {label}, default sweep (local cluster started on demand): "
+          f"{seconds:.1f} s wall; statuses {statuses}")
+    return rows
+
+
+def steps_by_phase(points, config, label: str) -> None:
+    _, outcomes = bare_loop(points, config)
+    ok = [out for out in outcomes if out.status == Status.OK]
+    crouch = [out.t_stroke_start / out.timestep for out in ok]
+    stroke = [(out.t_liftoff - out.t_stroke_start) / out.timestep for out in ok]
+    rk4 = [out.flight_steps for out in ok]
+    rest = [out.steps - c - s - f for out, c, s, f in zip(ok, crouch, stroke, rk4)]
+    total = [out.steps for out in ok]
+    per_step = [1e6 * out.wall_time / out.steps for out in ok]
+    print(f"4. steps per design, {label}, {len(ok)} of {len(outcomes)} jumps that ran (mean / "
+          f"max): crouched {statistics.mean(crouch):.0f} / {max(crouch):.0f}, stroke to "
+          f"lift-off {statistics.mean(stroke):.0f} / {max(stroke):.0f}, RK4 flight "
+          f"{statistics.mean(rk4):.0f} / {max(rk4):.0f}, fine flight ends and landing "
+          f"{statistics.mean(rest):.0f} / {max(rest):.0f}; all {statistics.mean(total):.0f} / "
+          f"{max(total)}; {statistics.median(per_step):.2f} us a step (median of the runs, "
+          f"whole run_jump wall time over its steps)")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--designs", type=int, default=1000)
+    args = parser.parse_args()
+    points = random_points(args.designs)
+    overhead(points[:80], NO_LANDING, repeats=3)
+    scaling(points[:200], NO_LANDING)
+    at_scale(points, "no landing", NO_LANDING)
+    at_scale(points, "braked landing", BRAKED)
+    steps_by_phase(points[:80], NO_LANDING, "no landing")
+    steps_by_phase(points[:80], BRAKED, "braked landing")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,72 @@
+"""One table per quantity of a design: symbol (the model's attribute and the JSON key), the
+Design message field, unit and label. The message conversions, the JSON keys, jumpctl's tables
+and the sweep's CSV columns are derived from these rows; `test_quantities.py` fails when a
+message field or a model attribute has no row. Pure Python, no ROS."""
+
+from __future__ import annotations
+
+import dataclasses
+
+
+@dataclasses.dataclass(frozen=True)
+class Quantity:
+    key: str  # the model's attribute and the JSON key
+    field: str  # the message field
+    unit: str  # SI unit, "-" for none
+    label: str  # for tables
+
+
+# Every numeric field of model.Design / msg/Design, in the order jumpctl's design table shows.
+DESIGN = (
+    Quantity("J_hat", "jump_rate", "-", "jump rate J^"),
+    Quantity("m_hat", "mass_rate", "-", "mass rate m^"),
+    Quantity("F_hat", "force_mass_rate", "-", "force mass rate F^"),
+    Quantity("l", "leg_length", "m", "leg length l"),
+    Quantity("l_acc", "stroke", "m", "stroke l_acc"),
+    Quantity("d", "leg_diameter", "m", "leg diameter d"),
+    Quantity("M", "total_mass", "kg", "total mass M"),
+    Quantity("m_b", "body_mass", "kg", "body mass m_b"),
+    Quantity("m_l", "leg_mass", "kg", "leg mass m_l"),
+    Quantity("m_fra", "frame_mass", "kg", "frame mass m_fra"),
+    Quantity("m_act", "actuator_mass", "kg", "actuator mass m_act"),
+    Quantity("rho_act", "actuator_mass_ratio", "-", "actuator mass ratio rho_act"),
+    Quantity("e_los", "loss_coefficient", "-", "loss coefficient e_los"),
+    Quantity("F", "force", "N", "actuator force F"),
+    Quantity("P", "design_load", "N", "design load P"),
+    Quantity("P_buc", "buckling_load", "N", "buckling load P_buc"),
+    Quantity("k_leg", "leg_axial_stiffness", "N/m", "leg axial stiffness EA/l"),
+    Quantity("v_acc", "stroke_velocity", "m/s", "stroke-end speed v_acc"),
+    Quantity("v_jum", "jump_velocity", "m/s", "lift-off speed v_jum"),
+    Quantity("h_max", "predicted_h_max", "m", "predicted h_max"),
+    Quantity("t_acc", "stroke_time", "s", "stroke time t_acc"),
+    Quantity("power_peak", "peak_power", "W", "peak power F v_acc"),
+    Quantity("energy", "energy", "J", "energy per jump F l_acc"),
+    Quantity("specific_power", "specific_power", "W/kg", "power per actuator mass"),
+)
+
+# The design constants (model.Constants / msg/DesignConstants); E is upper case in the model's
+# notation and lower case as a message field.
+CONSTANTS = (
+    Quantity("k_loa", "k_loa", "-", "load factor k_loa"),
+    Quantity("k_act", "k_act", "-", "actuator constant k_act"),
+    Quantity("n", "n", "-", "end-fixity coefficient n"),
+    Quantity("rho_fra", "rho_fra", "kg/m^3", "frame density rho_fra"),
+    Quantity("E", "e", "N/m^2", "Young's modulus E"),
+    Quantity("lacc_ratio", "lacc_ratio", "-", "stroke ratio l_acc/l"),
+    Quantity("g", "g", "m/s^2", "gravity g"),
+)
+
+# Unit of every JSON key of a design, constants included.
+UNITS: dict[str, str] = {q.key: q.unit for q in DESIGN + CONSTANTS}
+
+
+def design_report(design, objective: int, design_id: str) -> dict:
+    """A scalar model.Design as the flat JSON object jumpctl prints (SI units): its id, how m^
+    was chosen (objective 0 = given), every quantity and the constants used."""
+    out: dict = {"design_id": design_id, "mass_rate_optimal": objective != 0,
+                 "mass_rate_objective": int(objective)}
+    for q in DESIGN:
+        out[q.key] = float(getattr(design, q.key))
+    for q in CONSTANTS:
+        out[q.key] = float(getattr(design.constants, q.field))
+    return out

@@ -1,0 +1,27 @@
+"""The stack's wire contract: every topic, service and action name beside its QoS, in one
+place that nodes and clients import (a node never imports another node for a name)."""
+
+from jump_design_pkg.qos import (KEPT_RESULTS, KEPT_VERDICTS, LATCHED_DESIGN, PHASE_EVENTS,
+                                 RELIABLE_EVENTS, SENSOR_STATE)
+
+# Services and actions (their QoS is rclpy's default for services and actions).
+DESIGN_SERVICE = "/jump/compute_design"  # jump_msgs_defs/srv/ComputeDesign
+SIMULATE_ACTION = "/jump/simulate"  # jump_msgs_defs/action/SimulateJump
+SWEEP_ACTION = "/jump/sweep"  # jump_msgs_defs/action/SimulateSweep
+
+# Topics, each with the QoS its publishers use and its subscribers must match.
+DESIGN_TOPIC, DESIGN_QOS = "/jump/design", LATCHED_DESIGN  # msg/Design
+STATE_TOPIC, STATE_QOS = "/jump/state", SENSOR_STATE  # msg/JumpState
+PHASE_TOPIC, PHASE_QOS = "/jump/phase", PHASE_EVENTS  # msg/JumpState at phase changes
+RESULT_TOPIC, RESULT_QOS = "/jump/result", KEPT_RESULTS  # msg/JumpResult
+VERDICT_TOPIC, VERDICT_QOS = "/jump/verdict", KEPT_VERDICTS  # msg/JumpVerdict
+JOINT_STATES_TOPIC, JOINT_STATES_QOS = "/joint_states", SENSOR_STATE  # sensor_msgs/JointState
+CLOCK_TOPIC, CLOCK_QOS = "/clock", SENSOR_STATE  # rosgraph_msgs/Clock
+DIAGNOSTICS_TOPIC, DIAGNOSTICS_QOS = "/diagnostics", RELIABLE_EVENTS  # diagnostic_msgs
+
+# Design ids of a sweep's rows start with this: they are published on DESIGN_TOPIC with their
+# results, and a sim node in auto mode does not jump them again.
+SWEEP_ID_PREFIX = "sweep"
+
+# The node names the stack starts, as `jumpctl up` and the launch file name them.
+NODE_NAMES = ("design_node", "sim_node", "monitor_node", "sweep_node")

@@ -1,0 +1,157 @@
+"""The sweep node: serves /jump/sweep, a grid of designs designed, jumped and judged by the
+sweep library (jump_sim_pkg.sweep), on Dask or in this process."""
+
+from __future__ import annotations
+
+import dataclasses
+import threading
+import time
+
+from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.node import Node
+
+from jump_design_pkg import model
+from jump_design_pkg.convert import constants_from_msg, design_msg_from_report
+from jump_design_pkg.runtime import run_node
+from jump_design_pkg.wire import (DESIGN_QOS, DESIGN_TOPIC, RESULT_QOS, RESULT_TOPIC,
+                                  SWEEP_ACTION, SWEEP_ID_PREFIX)
+from jump_msgs_defs.action import SimulateSweep
+from jump_msgs_defs.msg import Design as DesignMsg
+from jump_msgs_defs.msg import JumpResult, SimSettings
+
+from jump_sim_pkg import sweep
+from jump_sim_pkg.convert import result_msg_from_report, verdict_msg
+from jump_sim_pkg.jump import Landing
+
+# Most rows one goal may ask for: its result carries every row (about 1.5 kB each as a
+# JumpResult with its Design and a JumpVerdict), so 10 000 rows are a 15 MB message. Larger
+# design spaces: several goals, or `jumpctl sweep`, which writes rows as they come.
+MAX_GOAL_ROWS = 10_000  # [-]
+RESULT_KEPT_FOR = 60.0  # [s] a finished goal's result waits for its client this long
+
+
+class SweepNode(Node):
+    """Runs one sweep goal at a time (others wait their turn); publishes every row's design
+    and result on the stack's topics, so a running monitor judges each one."""
+
+    def __init__(self) -> None:
+        super().__init__("sweep_node")
+        self.declare_parameter("workers", 0, ParameterDescriptor(
+            description="local Dask workers for a goal that asks for none; 0 = one per core, "
+                        "1 = in this process",
+            integer_range=[IntegerRange(from_value=0, to_value=1024)]))
+        self.declare_parameter("scheduler", "", ParameterDescriptor(
+            description="address of an existing Dask scheduler (tcp://host:8786) for goals "
+                        "that name none; empty = a local cluster per goal"))
+        self._design_pub = self.create_publisher(DesignMsg, DESIGN_TOPIC, DESIGN_QOS)
+        self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RESULT_QOS)
+        self._one_at_a_time = threading.Lock()
+        self._goal_count = 0
+        # Goals run in a group of their own on a MultiThreadedExecutor: the execute callback
+        # blocks for the whole sweep while cancel requests and new goals are still served.
+        self._action = ActionServer(self, SimulateSweep, SWEEP_ACTION, self._execute,
+                                    goal_callback=lambda _: GoalResponse.ACCEPT,
+                                    cancel_callback=lambda _: CancelResponse.ACCEPT,
+                                    callback_group=MutuallyExclusiveCallbackGroup(),
+                                    result_timeout=RESULT_KEPT_FOR)
+        self.get_logger().info(f"serving {SWEEP_ACTION}; every row on {DESIGN_TOPIC} and "
+                               f"{RESULT_TOPIC}")
+
+    def plan(self, goal: SimulateSweep.Goal, id_prefix: str):
+        """(points, settings, workers, scheduler) of a goal; sweep.GridError names a bad field."""
+        grid = sweep.Grid(leg_length=list(goal.leg_length), jump_rate=list(goal.jump_rate),
+                          force_mass_rate=list(goal.force_mass_rate),
+                          mass_rate=list(goal.mass_rate) or [0.0],
+                          force_scale=list(goal.force_scale) or [1.0])
+        if grid.size() > MAX_GOAL_ROWS:
+            raise sweep.GridError("grid", f"{grid.size()} designs; at most {MAX_GOAL_ROWS} in "
+                                  "one goal (its result carries every row)")
+        points = grid.points()
+        s = goal.settings
+        if s.landing_mode not in (SimSettings.LANDING_DEFAULT, *(int(m) for m in Landing)):
+            raise sweep.GridError("settings.landing_mode", f"unknown value {s.landing_mode}")
+        config = dataclasses.replace(
+            sweep.DEFAULT_CONFIG, timestep=s.timestep, flight_timestep=s.flight_timestep,
+            max_sim_time=s.max_sim_time,
+            landing=(Landing(s.landing_mode) if s.landing_mode != SimSettings.LANDING_DEFAULT
+                     else sweep.DEFAULT_CONFIG.landing))
+        settings = sweep.SweepSettings(
+            constants=constants_from_msg(goal.constants, model.Constants()), config=config,
+            id_prefix=id_prefix)
+        settings.check()
+        workers = goal.workers or self.get_parameter("workers").value or None
+        scheduler = goal.scheduler or self.get_parameter("scheduler").value or None
+        if workers is None and scheduler is None and len(points) <= sweep.IN_PROCESS_ROWS:
+            workers = 1
+        return points, settings, workers, scheduler
+
+    def _execute(self, goal_handle) -> SimulateSweep.Result:
+        with self._one_at_a_time:
+            return self._sweep(goal_handle)
+
+    def _sweep(self, goal_handle) -> SimulateSweep.Result:
+        self._goal_count += 1
+        # unique across goals and restarts; SWEEP_ID_PREFIX tells an auto-mode sim node that
+        # this design is a sweep's row, jumped already
+        prefix = f"{SWEEP_ID_PREFIX}{self._goal_count}-{time.time_ns() % 10**12:012d}-"
+        try:
+            points, settings, workers, scheduler = self.plan(goal_handle.request, prefix)
+        except sweep.GridError as error:
+            goal_handle.abort()
+            self.get_logger().warning(f"sweep refused: {error}")
+            return SimulateSweep.Result(success=False, message=str(error))
+        feedback = SimulateSweep.Feedback(rows_total=len(points))
+
+        def on_row(row: dict) -> None:
+            design = design_msg_from_report(row["design"])
+            result = result_msg_from_report(row["sim"], design,
+                                            int(settings.config.landing))
+            result.header.stamp = design.stamp = self.get_clock().now().to_msg()
+            self._design_pub.publish(design)
+            self._result_pub.publish(result)
+            passed = bool(row["verdict"]["passed"])
+            feedback.rows_done += 1
+            feedback.rows_passed += passed
+            feedback.rows_failed += not passed
+            feedback.last_result = result
+            feedback.last_verdict = verdict_msg(design.design_id, row["verdict"])
+            goal_handle.publish_feedback(feedback)
+
+        self.get_logger().info(f"sweep of {len(points)} designs on "
+                               f"{scheduler or (f'{workers} local workers' if workers else 'a local cluster')}")
+        try:
+            rows = sweep.run_sweep(points, settings, workers=workers, scheduler=scheduler,
+                                   on_row=on_row,
+                                   should_stop=lambda: goal_handle.is_cancel_requested)
+        except (OSError, TimeoutError) as error:  # the scheduler named cannot be reached
+            goal_handle.abort()
+            return SimulateSweep.Result(success=False, rows_total=len(points),
+                                        message=f"scheduler: {type(error).__name__}: {error}")
+        done = [row for row in rows if row is not None]
+        result = SimulateSweep.Result(rows_total=len(points), rows_done=len(done),
+                                      rows_passed=sum(bool(r["verdict"]["passed"]) for r in done))
+        for row in done:
+            design = design_msg_from_report(row["design"])
+            result.results.append(result_msg_from_report(row["sim"], design,
+                                                         int(settings.config.landing)))
+            result.verdicts.append(verdict_msg(design.design_id, row["verdict"]))
+        result.message = (f"{result.rows_done} of {result.rows_total} rows done, "
+                          f"{result.rows_passed} passed")
+        if goal_handle.is_cancel_requested and len(done) < len(points):
+            goal_handle.canceled()
+            result.message = "cancelled: " + result.message
+        else:
+            goal_handle.succeed()
+            result.success = True
+        return result
+
+
+def main(args=None) -> None:
+    run_node(SweepNode, args, make_executor=MultiThreadedExecutor)
+
+
+if __name__ == "__main__":
+    main()

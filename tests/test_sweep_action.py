@@ -1,0 +1,80 @@
+"""The /jump/sweep action end to end: a sweep node in a process of its own, a client in this
+one; feedback arrives, the result has every row in order, and the monitor judged every row."""
+
+import threading
+import time
+
+from jump_msgs_defs.action import SimulateSweep
+from jump_msgs_defs.msg import JumpResult, SimSettings
+
+from jump_sim_pkg import sweep
+from jump_sim_pkg.jump import Landing, SimConfig
+
+READY = 30.0  # [s]
+NODES = ("sim_node", "monitor_node", "sweep_node")
+
+
+def no_landing_goal(**fields) -> SimulateSweep.Goal:
+    goal = SimulateSweep.Goal(workers=1, **fields)
+    goal.settings.landing_mode = SimSettings.LANDING_NONE
+    return goal
+
+
+def test_a_sweep_goal_reports_each_row_and_the_monitor_judges_every_one(start_stack,
+                                                                       stack_client):
+    start_stack(nodes=NODES)
+    assert stack_client.wait_for_monitor(READY)
+    goal = no_landing_goal(leg_length=[0.01, 0.02], jump_rate=[0.92], mass_rate=[1.9, 40.0])
+    feedback = []
+    result = stack_client.sweep(goal, on_feedback=feedback.append, timeout_sec=120.0)
+    assert result is not None and result.success, result
+    assert (result.rows_total, result.rows_done, result.rows_passed) == (4, 4, 2)
+    assert [f.rows_done for f in feedback] == [1, 2, 3, 4]
+    assert feedback[-1].rows_failed == 2 and feedback[-1].rows_total == 4
+    statuses = [r.status for r in result.results]
+    assert statuses == [JumpResult.STATUS_OK, JumpResult.STATUS_REJECTED] * 2
+    assert "mass_rate" in result.results[1].message
+    ids = [r.design_id for r in result.results]
+    assert len(set(ids)) == 4 and [v.design_id for v in result.verdicts] == ids
+    # each row is the library's row for that point
+    alone = sweep.run_point(sweep.DesignPoint(leg_length=0.02, jump_rate=0.92, mass_rate=1.9),
+                            sweep.SweepSettings(config=SimConfig(sample_period=0.0,
+                                                                 landing=Landing.NONE)))
+    assert result.results[2].h_max == alone["sim"]["h_max"]
+    assert result.results[2].design.leg_diameter == alone["design"]["d"]
+    for row, own in zip(result.results, result.verdicts):  # the monitor judged every row
+        verdict = stack_client.verdict(row.design_id, timeout_sec=10.0)
+        assert verdict is not None, row.design_id
+        assert verdict.passed == own.passed
+        if row.status == JumpResult.STATUS_OK:  # the same figures as the sweep's own verdict
+            assert verdict.h_max_rel_error == own.h_max_rel_error
+            assert verdict.measured_e_los == own.measured_e_los
+
+
+def test_a_bad_grid_is_refused_with_its_field_named(start_stack, stack_client):
+    start_stack(nodes=("sweep_node",))
+    for goal, field in [(no_landing_goal(leg_length=[], jump_rate=[1.0]), "leg_length"),
+                        (no_landing_goal(leg_length=[0.1], jump_rate=[float("nan")]),
+                         "jump_rate"),
+                        (no_landing_goal(leg_length=[0.1] * 200, jump_rate=[1.0] * 100),
+                         "grid")]:
+        result = stack_client.sweep(goal, timeout_sec=30.0)
+        assert result is not None and not result.success
+        assert result.message.startswith(field), result.message
+        assert result.rows_done == 0
+
+
+def test_cancelling_a_sweep_returns_the_rows_done(start_stack, stack_client):
+    start_stack(nodes=("sweep_node",))
+    goal = no_landing_goal(leg_length=[1.0] * 40, jump_rate=[0.92], mass_rate=[1.9])
+    first = threading.Event()
+    results = []
+    worker = threading.Thread(target=lambda: results.append(stack_client.sweep(
+        goal, on_feedback=lambda f: first.set(), timeout_sec=120.0)))
+    worker.start()
+    assert first.wait(60.0), "no feedback"
+    stack_client.last_sweep_goal.cancel_goal_async()
+    worker.join(60.0)
+    result = results[0]
+    assert result is not None and not result.success and result.message.startswith("cancelled")
+    assert 1 <= result.rows_done < 40 and len(result.results) == result.rows_done
