@@ -37,10 +37,10 @@ def main() -> None:
                 error = 100.0 * (out.h_max / float(design.h_max) - 1.0)
                 worst = max(worst, abs(error))
                 steps += out.steps
-                errors.append(f"{error:+.3f}")
+                errors.append(f"{error:+.4f}")
             cells.append(" / ".join(errors))
         print(f"| {l:g} | " + " | ".join(cells) + " |")
-    print(f"worst |error| {worst:.3f} %; {steps} steps in {time.perf_counter() - t0:.1f} s")
+    print(f"worst |error| {worst:.4f} %; {steps} steps in {time.perf_counter() - t0:.1f} s")
 
 
 if __name__ == "__main__":

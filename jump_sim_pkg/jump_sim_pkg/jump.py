@@ -204,6 +204,10 @@ class JumpSimulation:
         self.model.geom_solref[self._foot] = solref
         self.model.geom_solref[self._ground] = solref
 
+    def use_fine_rk4(self) -> None:
+        """RK4 at the fine timestep: in the air, where the stop still rings after the catch."""
+        self.model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+
     def use_flight_steps(self, flight: bool) -> None:
         """RK4 at the flight timestep (free flight), or Euler at the fine one (everything else)."""
         opt = self.model.opt
@@ -319,6 +323,7 @@ class _Runner:
         self.phase = Phase.CROUCHED
         self.steps = 0
         self.flight_steps = 0
+        self.coarse_flight = False  # flight() went over to the coarse steps
         self.next_housekeeping = 0  # [steps]
         self.next_housekeeping_time = 0.0  # [scaled sim time]
         s = sim.scale
@@ -484,11 +489,16 @@ class _Runner:
                 break
         # The stroke is over: the actuator stops pushing; the end stop pulls the leg up.
         sim.data.ctrl[sim._push] = 0.0
-        while self.sim.ground_force() > 0.0 or qvel[sim._leg_v] <= 0.0:
+        # A step's constraint forces are those of the state it starts from: the first step
+        # whose ground force is zero starts at the lift-off, so the CoM is read there. Read
+        # after that step, gravity alone had slowed it by g dt (0.13 % of v at 2 m, J^ 0.05).
+        while True:
+            (z_com, v_com), t_start = sim.com(), self.seconds()
             self.step()
             peak = max(peak, sim.leg_force())
-        z_com, v_com = sim.com()
-        out.t_liftoff = self.seconds()
+            if not (self.sim.ground_force() > 0.0 or qvel[sim._leg_v] <= 0.0):
+                break
+        out.t_liftoff = t_start
         out.v_liftoff = v_com * scale.velocity
         out.e_los = out.v_liftoff / out.v_stroke_end
         out.peak_leg_load_stroke = peak * scale.force
@@ -502,9 +512,13 @@ class _Runner:
     def flight(self) -> None:
         """Until the apex of the CoM, interpolated between the two steps that bracket it.
 
-        Fine Euler steps while the catch rings out, then coarse RK4 (FLIGHT_STEPS_PER_FALL_TIME).
+        Fine steps while the catch rings out, then coarse ones (FLIGHT_STEPS_PER_FALL_TIME),
+        all RK4: off the ground only gravity moves the CoM, and RK4 follows its parabola
+        exactly, where semi-implicit Euler's position lags by g dt t / 2 (-0.027 % of h_max
+        over the fine stretch at 2 m, J^ 0.05).
         """
         sim, out = self.sim, self.out
+        sim.use_fine_rk4()
         if sim.config.landing == Landing.LOCKED:
             sim.set_contact_mass(sim.m_leg + sim.m_body)
         elif sim.config.landing == Landing.BRAKE:
@@ -526,7 +540,7 @@ class _Runner:
                 # descend() hands the stroke back to the stop and the actuator's hold.
                 sim.data.ctrl[sim._push] = 0.0
                 sim.lock_stroke(sim.l_acc)
-                coarse = True
+                coarse = self.coarse_flight = True
             dt = opt.timestep
             z_prev, v_prev = z, v
             self.step()
@@ -543,10 +557,11 @@ class _Runner:
                 return
 
     def descend(self) -> None:
-        """Coarse RK4 steps down from the apex while touchdown is far; then fine Euler again."""
+        """Coarse RK4 steps down from the apex while touchdown is far; then fine Euler again
+        (on the ground the stiff contact is what the fine steps resolve)."""
         sim = self.sim
         margin = FLIGHT_FINE_STOP_TIMES * sim.time_scales.stop + sim.flight_dt
-        coarse = sim.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
+        coarse = self.coarse_flight
         while coarse and sim.time_to_touchdown() > margin:
             self.step()
             self.flight_steps += 1

@@ -25,13 +25,13 @@ RANGE = list(itertools.product([0.01, 0.1, 2.0], [0.2, 1.9, 20.0], [0.05, 0.92, 
 
 
 @pytest.mark.parametrize("l, m_hat, j_hat", RANGE)
-def test_h_max_within_half_a_percent_over_the_range(l, m_hat, j_hat):
+def test_h_max_within_five_hundredths_of_a_percent_over_the_range(l, m_hat, j_hat):
     design = designed(l, j_hat, m_hat)
     out = run_jump(robot_of(design), SimConfig(landing=Landing.NONE, sample_period=0.0))
     assert out.status == Status.OK, out.message
-    assert abs(out.h_max / float(design.h_max) - 1.0) < 0.005
-    assert abs(out.e_los / float(design.e_los) - 1.0) < 0.005
-    assert abs(out.v_liftoff / float(design.v_jum) - 1.0) < 0.005
+    assert abs(out.h_max / float(design.h_max) - 1.0) < 5e-4
+    assert abs(out.e_los / float(design.e_los) - 1.0) < 5e-4
+    assert abs(out.v_liftoff / float(design.v_jum) - 1.0) < 2.5e-4  # h_max goes with v^2
     assert out.t_stroke_start < out.t_catch <= out.t_liftoff < out.t_apex
 
 
