@@ -47,6 +47,17 @@ BRAKE_GAIN = 50.0  # [-]
 # robot whose time scales need more is refused rather than left to run for hours.
 MIN_TIMESTEP = 1e-8  # [sqrt(l/g)]
 MAX_STEPS = 5_000_000  # [-]
+# The middle of the stroke is smooth: the body accelerates under a constant force while the
+# leg stands on the ground under a constant load (F and its own weight), so it is stepped with
+# RK4, which follows constant acceleration exactly, at MID_STROKE_STEPS steps per stroke, with
+# the leg held where it stands (the coarse steps cannot resolve its stiff contact, and MuJoCo
+# would soften it to 2 steps' time constant). The fine steps resume, and the leg goes back to
+# the contact alone, FINE_APPROACH_CONTACT_TIMES ground-contact time constants before the
+# catch, so that the contact settles again before the stop strikes. The stroke's first steps
+# (its largest load) and the catch are fine steps throughout.
+MID_STROKE_STEPS = 200.0  # [-]
+MID_STROKE_CONTACT_TIMES = 25.0  # [-]
+FINE_APPROACH_CONTACT_TIMES = 40.0  # [-]
 # Free flight is stepped with RK4 at a coarse timestep: only gravity acts on the centre of
 # mass there, so its path is a parabola that RK4 follows exactly at any step (Euler's would
 # be off by g dt / v in h_max); the stop's internal motion is all the coarse step blurs (MuJoCo
@@ -118,6 +129,15 @@ class JumpSimulation:
             if config.sample_period > 0.0:
                 self.flight_dt = min(self.flight_dt, config.sample_period / self.scale.time)
         self.flight_dt = max(self.flight_dt, self.dt)
+        # The middle of the stroke, leg held (see _Runner.mid_stroke): RK4 steps of a fraction
+        # of the stroke time; 0 = not used (a timestep was given, or they would not be much
+        # larger than the fine steps). Not bound to the sample period, so that what a run
+        # measures does not depend on it: a state sample there comes with the step after it.
+        self.mid_stroke_dt = 0.0
+        if config.timestep <= 0.0:
+            mid = min(self.time_scales.stroke / MID_STROKE_STEPS,
+                      MID_STROKE_CONTACT_TIMES * self.time_scales.contact)
+            self.mid_stroke_dt = mid if mid >= 4.0 * self.dt else 0.0
         self.model = build_model(robot, config.force_scale, self.dt, config.damping_ratio)
         self.data = mujoco.MjData(self.model)
         m = self.model
@@ -128,6 +148,7 @@ class JumpSimulation:
         self._push = m.actuator("push").id
         self._brake = m.actuator("brake").id
         self._lock = m.equality("lock").id
+        self._hold = m.equality("hold").id
         self._foot = m.geom("foot").id
         self._ground = m.geom("ground").id
         self.m_body = float(m.body("body").mass[0])  # [scaled]
@@ -232,6 +253,18 @@ class JumpSimulation:
         """Switch on the equality that holds the stroke at `at` [scaled], or where it is now."""
         self.model.eq_data[self._lock][0] = self.stroke() if at is None else at
         self.data.eq_active[self._lock] = 1
+
+    def hold_leg(self) -> None:
+        """Hold the leg where it is (the equality `hold`), with RK4 steps of mid_stroke_dt."""
+        self.model.eq_data[self._hold][0] = float(self.qpos[self._leg_q])
+        self.data.eq_active[self._hold] = 1
+        self.model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+        self.model.opt.timestep = self.mid_stroke_dt
+
+    def release_leg(self) -> None:
+        """The leg back on the ground contact alone, with the fine Euler steps."""
+        self.data.eq_active[self._hold] = 0
+        self.use_flight_steps(False)
 
     def unlock_stroke(self) -> None:
         """Switch the lock off: the stroke is free between its stops again."""
@@ -465,6 +498,9 @@ class _Runner:
         # step by step, as the landing's impact is. Read only at the ends of chunks, which
         # samples cut too, the reported peak moved with the sample rate.
         transient_end = self.watch_end()
+        stroke_accel = sim.force / sim.m_body - 1.0  # relative, with the leg standing [scaled]
+        if sim.mid_stroke_dt > 0.0:
+            peak = self.mid_stroke(transient_end)
         while True:
             # Chunks in C while the stop is surely out of reach (half the distance left, at the
             # largest possible acceleration); the last steps before the catch one by one.
@@ -478,7 +514,7 @@ class _Runner:
                 continue
             q_prev, v_prev = qpos[sim._stroke_q], qvel[sim._leg_v] + qvel[sim._stroke_v]
             t_prev = sim.data.time
-            self.step()
+            self.step_to_stop(stroke_accel)
             peak = max(peak, sim.leg_force())
             q = qpos[sim._stroke_q]
             v_body = qvel[sim._leg_v] + qvel[sim._stroke_v]
@@ -508,6 +544,33 @@ class _Runner:
         sim.data.ctrl[sim._push] = sim.force
         self.enter(Phase.FLIGHT)
         return True
+
+    def mid_stroke(self, transient_end: float) -> float:
+        """Fine steps until transient_end, then RK4 with the leg held (MID_STROKE_STEPS) until
+        the catch is FINE_APPROACH_CONTACT_TIMES away; the peak leg load [scaled] on the way."""
+        sim = self.sim
+        qpos, qvel = sim.qpos, sim.qvel
+        peak = 0.0
+        while sim.data.time < transient_end:
+            self.step()
+            peak = max(peak, sim.leg_force())
+        accel = sim.force / sim.m_body - 1.0  # of the stroke with the leg held; > 0 here
+        approach = FINE_APPROACH_CONTACT_TIMES * sim.time_scales.contact
+        held = False
+        while True:
+            gap, v = sim.l_acc - qpos[sim._stroke_q], qvel[sim._stroke_v]
+            left = (math.sqrt(v * v + 2.0 * accel * max(gap, 0.0)) - v) / accel - approach
+            steps = int(left / sim.mid_stroke_dt)
+            if steps < 2:
+                break
+            if not held:
+                sim.hold_leg()
+                held = True
+            self.step(self.chunk_size(steps))
+            peak = max(peak, sim.leg_force())
+        if held:
+            sim.release_leg()
+        return peak
 
     def flight(self) -> None:
         """Until the apex of the CoM, interpolated between the two steps that bracket it.
@@ -571,6 +634,25 @@ class _Runner:
         if coarse:  # the stop and the actuator's hold again (see flight())
             sim.unlock_stroke()
             sim.data.ctrl[sim._push] = sim.force
+
+    def step_to_stop(self, accel: float) -> None:
+        """One fine step, shortened if the stroke would pass its end stop within it: the stop
+        then strikes from a step boundary, and the CoM, which the ground still accelerates
+        until the stop catches the leg, is not carried past the catch by up to a step (its
+        velocity at lift-off moved by up to 0.017 % with where the step grid fell)."""
+        sim = self.sim
+        gap = sim.l_acc + TOUCHDOWN_DEPTH - float(sim.qpos[sim._stroke_q])
+        v = float(sim.qvel[sim._stroke_v])
+        # semi-implicit Euler at the stroke's relative acceleration: after a step h the stroke
+        # has moved h (v + h accel)
+        h = ((math.sqrt(v * v + 4.0 * accel * gap) - v) / (2.0 * accel)
+             if gap > 0.0 and accel > 0.0 else 0.0)
+        if 0.0 < h < sim.dt:
+            sim.model.opt.timestep = h
+            self.step()
+            sim.model.opt.timestep = sim.dt
+        else:
+            self.step()
 
     def step_to_ground(self) -> None:
         """One fine step, shortened if the foot would pass the ground within it: contact then

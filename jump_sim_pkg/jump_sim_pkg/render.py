@@ -3,6 +3,7 @@ body and leg height against time (MuJoCo Renderer; headless with MUJOCO_GL=osmes
 
 from __future__ import annotations
 
+import dataclasses
 import os
 
 os.environ.setdefault("MUJOCO_GL", "osmesa")
@@ -15,7 +16,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 from jump_sim_pkg.report import LANDING_NAMES  # noqa: E402
-from jump_sim_pkg.jump import JumpOutcome, SimConfig, run_jump  # noqa: E402
+from jump_sim_pkg.jump import JumpOutcome, JumpSimulation, SimConfig, run_jump  # noqa: E402
 from jump_sim_pkg.robot import RobotSpec  # noqa: E402
 
 FRAME_WIDTH, FRAME_HEIGHT = 240, 400  # [px]
@@ -28,12 +29,19 @@ def robot_of_report(design: dict) -> RobotSpec:
                      axial_stiffness=design["k_leg"], gravity=design["g"])
 
 
-def config_of_report(sim: dict, sample_period: float) -> SimConfig:
+def config_of_report(sim: dict, sample_period: float, robot: RobotSpec) -> SimConfig:
+    """The reported run's configuration. Its timestep is handed on only if it was not the
+    policy's for this robot: a given timestep is used throughout, where the policy's run
+    takes longer steps in mid-stroke (jump.MID_STROKE_STEPS)."""
     s = sim["settings"]
-    return SimConfig(force_scale=s["force_scale"], timestep=s["timestep"],
-                     flight_timestep=s["flight_timestep"],
-                     landing=LANDING_NAMES[s["landing_mode"]],
-                     damping_ratio=s["contact_damping_ratio"], sample_period=sample_period)
+    config = SimConfig(force_scale=s["force_scale"], timestep=0.0,
+                       flight_timestep=s["flight_timestep"],
+                       landing=LANDING_NAMES[s["landing_mode"]],
+                       damping_ratio=s["contact_damping_ratio"], sample_period=sample_period)
+    policy = JumpSimulation(robot, config)
+    if s["timestep"] != policy.dt * policy.scale.time:
+        config = dataclasses.replace(config, timestep=s["timestep"])
+    return config
 
 
 def frame_times(sim: dict) -> list[tuple[str, float]]:
@@ -60,7 +68,8 @@ def render_jump(report: dict, path: str) -> tuple[JumpOutcome, list[tuple[str, f
     """
     design, sim_report = report["design"], report["sim"]
     duration = max(sim_report["t_settled"], sim_report["t_apex"])
-    config = config_of_report(sim_report, sample_period=max(duration / SAMPLES, 1e-9))
+    robot = robot_of_report(design)
+    config = config_of_report(sim_report, max(duration / SAMPLES, 1e-9), robot)
     wanted = frame_times(sim_report)
     samples, frames, context = [], [], {}
     top = (1.0 + design["l_acc"] / design["l"] + sim_report["h_max"] / design["l"] + 0.3)
@@ -86,7 +95,7 @@ def render_jump(report: dict, path: str) -> tuple[JumpOutcome, list[tuple[str, f
             film(wanted[len(frames)][0], sample.time)
 
     try:
-        outcome = run_jump(robot_of_report(design), config, on_sample=on_sample,
+        outcome = run_jump(robot, config, on_sample=on_sample,
                            on_start=on_start)
         # The run ends the moment it settles, before the sample that would film it: the
         # frames still wanted (settled) show the state it ended in.

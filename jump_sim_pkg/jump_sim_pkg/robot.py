@@ -23,6 +23,10 @@ import mujoco
 
 # Impedance of every soft constraint (solimp d0 = dwidth): MuJoCo's force-to-stiffness factor.
 CONSTRAINT_IMPEDANCE = 0.99  # [-]
+# Impedance of the leg's hold in mid-stroke: as hard as MuJoCo allows (mjMAXIMP), since its
+# steps are too coarse for its stiffness (MuJoCo softens it to 2 steps' time constant) and
+# the leg must not sink under the load while it is held.
+HOLD_IMPEDANCE = [0.9999, 0.9999, 0.001, 0.5, 2.0]  # [-]
 # Radius of the foot sphere and size of the drawn body, in leg lengths (geometry only).
 FOOT_RADIUS = 0.02  # [l]
 BODY_HALF_SIZE = 0.08  # [l]
@@ -215,4 +219,8 @@ def build_model(robot: RobotSpec, force_scale: float, timestep: float,
     # Locks the stroke where it is for a rigid landing; its data[0] is set when switched on.
     spec.add_equality(name="lock", type=mujoco.mjtEq.mjEQ_JOINT, name1="stroke", active=False,
                       solref=stop_solref, solimp=impedance)
+    # Holds the leg where it stands during the middle of the stroke (jump._Runner.stroke), when
+    # it rests on the ground under a constant load; its data[0] is set when switched on.
+    spec.add_equality(name="hold", type=mujoco.mjtEq.mjEQ_JOINT, name1="leg_z", active=False,
+                      solref=contact_solref, solimp=HOLD_IMPEDANCE)
     return spec.compile()

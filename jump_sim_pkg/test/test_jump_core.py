@@ -127,7 +127,11 @@ def test_stroke_load_is_the_largest_of_every_step_whatever_the_sample_rate():
                       on_sample=every_step.append)
     every_step = [s for s in every_step if s.phase == Phase.STROKE]
     assert traced.status == Status.OK
-    assert len(every_step) > 0.9 * (traced.t_liftoff - traced.t_stroke_start) / dt
+    # a sample at the end of every step: fine ones, and the held leg's longer RK4 steps
+    sim = JumpSimulation(robot, SimConfig(landing=Landing.NONE))
+    longest = max(dt, sim.mid_stroke_dt * sim.scale.time)
+    gaps = [b.time - a.time for a, b in zip(every_step, every_step[1:])]
+    assert len(every_step) > 100 and max(gaps) <= longest * (1.0 + 1e-9)
     true_peak = max(s.leg_force for s in every_step)
     for period in (0.0, 1e-3, 3.7e-4):
         out = run_jump(robot, SimConfig(landing=Landing.NONE, sample_period=period))
