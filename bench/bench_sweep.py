@@ -8,7 +8,7 @@ Designs drawn log-uniformly over l 1e-2..2 m, J^ 0.05..3, m^ 0.2..20 (seeded). P
    the clock starts, so only the work and its scheduling are timed);
 3. N designs with the default sweep (local cluster started on demand, one worker per core), with
    no landing and with the braked landing, cluster start included;
-4. MuJoCo steps per design by phase and microseconds per step.
+4. MuJoCo steps per design by phase (the phase a step was taken in) and microseconds per step.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import numpy as np
 
 from jump_design_pkg import model
 from jump_sim_pkg import sweep
-from jump_sim_pkg.jump import Landing, SimConfig, Status, run_jump
+from jump_sim_pkg.jump import Landing, Phase, SimConfig, Status, run_jump
 from jump_sim_pkg.robot import RobotSpec
 
 NO_LANDING = SimConfig(sample_period=0.0, landing=Landing.NONE)
@@ -93,19 +93,19 @@ def at_scale(points, label: str, config) -> list:
 def steps_by_phase(points, config, label: str) -> None:
     _, outcomes = bare_loop(points, config)
     ok = [out for out in outcomes if out.status == Status.OK]
-    crouch = [out.t_stroke_start / out.timestep for out in ok]
-    stroke = [(out.t_liftoff - out.t_stroke_start) / out.timestep for out in ok]
-    rk4 = [out.flight_steps for out in ok]
-    rest = [out.steps - c - s - f for out, c, s, f in zip(ok, crouch, stroke, rk4)]
+    phases = sorted({name for out in ok for name in out.steps_by_phase},
+                    key=lambda name: Phase[name])
+    cells = []
+    for name in phases:
+        counts = [out.steps_by_phase.get(name, 0) for out in ok]
+        cells.append(f"{name.lower()} {statistics.mean(counts):.0f} / {max(counts)}")
     total = [out.steps for out in ok]
     per_step = [1e6 * out.wall_time / out.steps for out in ok]
-    print(f"4. steps per design, {label}, {len(ok)} of {len(outcomes)} jumps that ran (mean / "
-          f"max): crouched {statistics.mean(crouch):.0f} / {max(crouch):.0f}, stroke to "
-          f"lift-off {statistics.mean(stroke):.0f} / {max(stroke):.0f}, RK4 flight "
-          f"{statistics.mean(rk4):.0f} / {max(rk4):.0f}, fine flight ends and landing "
-          f"{statistics.mean(rest):.0f} / {max(rest):.0f}; all {statistics.mean(total):.0f} / "
-          f"{max(total)}; {statistics.median(per_step):.2f} us a step (median of the runs, "
-          f"whole run_jump wall time over its steps)")
+    print(f"4. steps per design by phase, {label}, {len(ok)} of {len(outcomes)} jumps that ran "
+          f"(mean / max): {', '.join(cells)}; all {statistics.mean(total):.0f} / {max(total)}, "
+          f"of which RK4 in flight {statistics.mean(out.flight_steps for out in ok):.0f}; "
+          f"{statistics.median(per_step):.2f} us a step (median of the runs' wall time over "
+          f"their steps)")
 
 
 def main() -> None:

@@ -334,6 +334,7 @@ def run_jump(robot: RobotSpec, config: SimConfig = SimConfig(),
         outcome.message = f"simulation diverged during {runner.phase.name.lower()}: {error}"
     if runner.phase != Phase.SETTLED:  # every run's last phase event says that it is over
         runner.enter(Phase.ENDED)
+    runner.count_phase_steps()
     outcome.steps = runner.steps
     outcome.flight_steps = runner.flight_steps
     outcome.sim_time = runner.seconds()
@@ -357,6 +358,7 @@ class _Runner:
         self.steps = 0
         self.flight_steps = 0
         self.coarse_flight = False  # flight() went over to the coarse steps
+        self.phase_started_at = 0  # [steps] when the current phase began
         self.next_housekeeping = 0  # [steps]
         self.next_housekeeping_time = 0.0  # [scaled sim time]
         s = sim.scale
@@ -432,10 +434,18 @@ class _Runner:
             callback(self.sim.sample(self.phase))
 
     def enter(self, phase: Phase) -> None:
+        self.count_phase_steps()
         self.phase = phase
         if self.paced:
             self.pacer.wait(self._data.time)
         self.emit(self.on_phase)
+
+    def count_phase_steps(self) -> None:
+        """Add the steps since the last phase change to the phase they were taken in."""
+        name = self.phase.name
+        self.out.steps_by_phase[name] = (self.out.steps_by_phase.get(name, 0)
+                                         + self.steps - self.phase_started_at)
+        self.phase_started_at = self.steps
 
     def seconds(self) -> float:
         return self.sim.data.time * self.sim.scale.time
@@ -555,22 +565,44 @@ class _Runner:
             self.step()
             peak = max(peak, sim.leg_force())
         accel = sim.force / sim.m_body - 1.0  # of the stroke with the leg held; > 0 here
-        approach = FINE_APPROACH_CONTACT_TIMES * sim.time_scales.contact
-        held = False
-        while True:
-            gap, v = sim.l_acc - qpos[sim._stroke_q], qvel[sim._stroke_v]
-            left = (math.sqrt(v * v + 2.0 * accel * max(gap, 0.0)) - v) / accel - approach
-            steps = int(left / sim.mid_stroke_dt)
-            if steps < 2:
-                break
-            if not held:
-                sim.hold_leg()
-                held = True
-            self.step(self.chunk_size(steps))
+        gap, v = sim.l_acc - qpos[sim._stroke_q], qvel[sim._stroke_v]
+        left = ((math.sqrt(v * v + 2.0 * accel * max(gap, 0.0)) - v) / accel
+                - FINE_APPROACH_CONTACT_TIMES * sim.time_scales.contact)
+        return max(peak, self.held_steps(int(left / sim.mid_stroke_dt)))
+
+    def held_steps(self, count: int) -> float:
+        """`count` RK4 steps of mid_stroke_dt with the leg held (none if fewer than 2), in
+        chunks that samples may cut: the count is fixed before, so what the run measures does
+        not depend on the sample rate. The peak leg load [scaled] on the way."""
+        sim = self.sim
+        peak = 0.0
+        if count < 2:
+            return peak
+        sim.hold_leg()
+        end = self.steps + count
+        while self.steps < end:
+            self.step(self.chunk_size(end - self.steps))
             peak = max(peak, sim.leg_force())
-        if held:
-            sim.release_leg()
+        sim.release_leg()
         return peak
+
+    def mid_braking(self) -> float:
+        """RK4 with the leg held (as in mid_stroke) while the braked body is far from stopping
+        and from the lower end stop: FINE_APPROACH_CONTACT_TIMES before either, the fine steps
+        resume. The peak leg load [scaled] on the way."""
+        sim = self.sim
+        if sim.mid_stroke_dt <= 0.0:
+            return 0.0
+        decel = sim.force / sim.m_body - 1.0  # the brake's most, against gravity [scaled]
+        q, v = sim.qpos[sim._stroke_q], -sim.qvel[sim._stroke_v]  # v > 0: closing the stroke
+        if decel <= 0.0 or v <= 0.0:
+            return 0.0
+        if v * v < 2.0 * decel * q:  # stops before the lower end stop, at the soonest
+            end = v / decel
+        else:  # reaches the end stop, at the soonest
+            end = min((v - math.sqrt(max(v * v - 2.0 * decel * q, 0.0))) / decel, q / v)
+        end -= FINE_APPROACH_CONTACT_TIMES * sim.time_scales.contact
+        return self.held_steps(int(end / sim.mid_stroke_dt))
 
     def flight(self) -> None:
         """Until the apex of the CoM, interpolated between the two steps that bracket it.
@@ -716,6 +748,8 @@ class _Runner:
                 self.step()
             else:
                 if next_check is None:
+                    if sim.config.landing == Landing.BRAKE:
+                        peak = max(peak, self.mid_braking())
                     next_check = self.steps + CHUNK_STEPS
                 self.advance(next_check - self.steps)
                 if self.steps < next_check:  # the chunk ended at a sample
