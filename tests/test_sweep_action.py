@@ -29,6 +29,10 @@ def test_a_sweep_goal_reports_each_row_and_the_monitor_judges_every_one(start_st
     result = stack_client.sweep(goal, on_feedback=feedback.append, timeout_sec=120.0)
     assert result is not None and result.success, result
     assert (result.rows_total, result.rows_done, result.rows_passed) == (4, 4, 2)
+    # feedback is a topic of its own, reliable but not ordered with the result's service
+    deadline = time.monotonic() + 5.0
+    while len(feedback) < 4 and time.monotonic() < deadline:
+        time.sleep(0.05)
     assert [f.rows_done for f in feedback] == [1, 2, 3, 4]
     assert feedback[-1].rows_failed == 2 and feedback[-1].rows_total == 4
     statuses = [r.status for r in result.results]

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import signal
+import sys
 from typing import Callable, Optional
 
 import rclpy
@@ -14,6 +17,24 @@ except ImportError:  # pragma: no cover - other rclpy layouts
     RCLError = RuntimeError
 
 
+# Set by jump_sim_pkg.stack.Stack for the nodes it starts: the launcher's pid. Such a node asks
+# the kernel for SIGTERM when its parent dies (PR_SET_PDEATHSIG), so a launcher killed with
+# SIGKILL leaves no orphans; if the parent is already gone, the node does not start.
+PARENT_PID_ENV = "JUMP_STACK_PARENT_PID"
+_PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+
+
+def _die_with_launcher() -> None:
+    parent = os.environ.get(PARENT_PID_ENV)
+    if not parent or not sys.platform.startswith("linux"):
+        return
+    import ctypes
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
+    if str(os.getppid()) != parent:  # the launcher died before the request took hold
+        sys.exit(1)
+
+
 def run_node(make_node: Callable[[], Node], args=None,
              make_executor: Optional[Callable[[], Executor]] = None,
              on_exit: Optional[Callable[[Node], None]] = None) -> None:
@@ -22,6 +43,7 @@ def run_node(make_node: Callable[[], Node], args=None,
     rclpy's signal handler shuts the context down; the executor may then fail to build its
     wait set (RCLError) instead of raising ExternalShutdownException: both mean "stop".
     """
+    _die_with_launcher()
     rclpy.init(args=args)
     node = make_node()
     executor = make_executor() if make_executor is not None else None

@@ -48,6 +48,12 @@ class _SerialActionClient(ActionClient):
             return await super().execute(taken_data)
 
 
+# While a goal runs, how often the client looks for signs that it is gone [s], and how long
+# the action server may be missing from the graph before the goal is given up [s].
+WATCH_PERIOD = 0.25  # [s]
+SERVER_GONE_AFTER = 3.0  # [s]
+
+
 class StackClient(DesignClient):
     """Design service, SimulateJump action and the verdict topic, in one client node."""
 
@@ -60,6 +66,7 @@ class StackClient(DesignClient):
                                                           self._on_verdict, VERDICT_QOS)
         self._sweep: Optional[ActionClient] = None  # made on the first sweep()
         self.last_sweep_goal = None  # the goal handle of the sweep under way (to cancel it)
+        self.last_failure = ""  # why the last simulate() returned None
 
     def _on_verdict(self, verdict: JumpVerdict) -> None:
         with self._verdict_arrived:
@@ -85,20 +92,41 @@ class StackClient(DesignClient):
 
     def simulate(self, design: DesignMsg, settings: SimSettings,
                  timeout_sec: float = 600.0) -> Optional[SimulateJump.Result]:
-        """Send a SimulateJump goal and wait for its result; None on timeout or refusal."""
+        """Send a SimulateJump goal and wait for its result; None when it was refused, timed
+        out, or the run is gone: the monitor reported it missing (its sim node stopped
+        sending news of it), or the action server left the graph for SERVER_GONE_AFTER.
+        last_failure then says which."""
+        self.last_failure = ""
         with self._verdict_arrived:  # a verdict on an earlier run of this design is stale now
             self._verdicts.pop(design.design_id, None)
         goal_future = self._action.send_goal_async(SimulateJump.Goal(design=design,
                                                                      settings=settings))
         if not self.wait(goal_future, 10.0):
+            self.last_failure = "no sim node accepted the goal within 10 s"
             return None
         handle = goal_future.result()
         if not handle.accepted:
+            self.last_failure = "the sim node refused the goal"
             return None
         result_future = handle.get_result_async()
-        if not self.wait(result_future, timeout_sec):
-            handle.cancel_goal_async()
-            return None
+        deadline, gone_since = time.monotonic() + timeout_sec, None
+        while not self.wait(result_future, WATCH_PERIOD):
+            now = time.monotonic()
+            verdict = self._verdicts.get(design.design_id)
+            if verdict is not None and verdict.missing:
+                self.last_failure = f"the run is gone: {verdict.reason}"
+            elif not self._action.server_is_ready():
+                gone_since = now if gone_since is None else gone_since
+                if now - gone_since >= SERVER_GONE_AFTER:
+                    self.last_failure = (f"the sim node's action server left the ROS graph "
+                                         f"{SERVER_GONE_AFTER:g} s ago")
+            else:
+                gone_since = None
+            if not self.last_failure and now >= deadline:
+                self.last_failure = f"no result within {timeout_sec:g} s"
+            if self.last_failure:
+                handle.cancel_goal_async()
+                return None
         return result_future.result().result
 
     def sweep(self, goal: SimulateSweep.Goal, on_feedback=None,

@@ -58,6 +58,10 @@ MAX_STEPS = 5_000_000  # [-]
 MID_STROKE_STEPS = 200.0  # [-]
 MID_STROKE_CONTACT_TIMES = 25.0  # [-]
 FINE_APPROACH_CONTACT_TIMES = 40.0  # [-]
+# A paced run sleeps at most this long at a time before it asks whether to stop [s].
+PACE_SLICE = 0.05  # [s]
+# A run whose phase lasts longer than this in wall time sends its phase event again [s].
+HEARTBEAT_PERIOD = 1.0  # [s]
 # Free flight is stepped with RK4 at a coarse timestep: only gravity acts on the centre of
 # mass there, so its path is a parabola that RK4 follows exactly at any step (Euler's would
 # be off by g dt / v in h_max); the stop's internal motion is all the coarse step blurs (MuJoCo
@@ -282,18 +286,33 @@ class JumpSimulation:
 
 
 class _Pacer:
-    """Holds a run to real_time_factor x wall-clock time (0 = free running)."""
+    """Holds a run to real_time_factor x wall-clock time (0 = free running).
 
-    def __init__(self, factor: float, time_unit: float) -> None:
+    It sleeps in slices of at most PACE_SLICE and asks should_stop between them, so a slow
+    run stays cancellable however long one step is held."""
+
+    def __init__(self, factor: float, time_unit: float,
+                 should_stop: Optional[Callable[[], bool]] = None,
+                 on_slice: Optional[Callable[[], None]] = None) -> None:
         self.factor = factor
         self.time_unit = time_unit
+        self.should_stop = should_stop
+        self.on_slice = on_slice  # called after each slice of sleep
         self.start = time.perf_counter()
 
     def wait(self, sim_time: float) -> None:
-        if self.factor > 0.0:
-            ahead = sim_time * self.time_unit / self.factor - (time.perf_counter() - self.start)
-            if ahead > 0.0:
-                time.sleep(ahead)
+        if self.factor <= 0.0:
+            return
+        due = self.start + sim_time * self.time_unit / self.factor
+        while True:
+            ahead = due - time.perf_counter()
+            if ahead <= 0.0:
+                return
+            time.sleep(min(ahead, PACE_SLICE))
+            if self.should_stop is not None and self.should_stop():
+                raise Cancelled()
+            if self.on_slice is not None:
+                self.on_slice()
 
 
 def run_jump(robot: RobotSpec, config: SimConfig = SimConfig(),
@@ -333,6 +352,7 @@ def run_jump(robot: RobotSpec, config: SimConfig = SimConfig(),
         outcome.status = Status.DIVERGED
         outcome.message = f"simulation diverged during {runner.phase.name.lower()}: {error}"
     if runner.phase != Phase.SETTLED:  # every run's last phase event says that it is over
+        runner.paced = False  # and goes out at once, however the run ended
         runner.enter(Phase.ENDED)
     runner.count_phase_steps()
     outcome.steps = runner.steps
@@ -367,7 +387,8 @@ class _Runner:
         # Paced runs wait for the wall clock at each sample and phase event, not only at the
         # periodic checks: those come every ~20 ms of sim time, and a reader of depth 5 lost
         # most of each burst of samples in between (a Python subscriber got 43 % at 1 kHz).
-        self.pacer = _Pacer(sim.config.real_time_factor, s.time)
+        self.pacer = _Pacer(sim.config.real_time_factor, s.time, should_stop, self.heartbeat)
+        self.last_event = time.perf_counter()  # [s] wall time of the last phase event
         self.paced = sim.config.real_time_factor > 0.0
         self.next_poll = time.perf_counter()
         ts = sim.time_scales
@@ -417,7 +438,15 @@ class _Runner:
         """Up to `most` steps with nothing to watch, in one C call where it can."""
         self.step(self.chunk_size(most))
 
+    def heartbeat(self) -> None:
+        """The current phase again, when none has gone out for HEARTBEAT_PERIOD of wall time:
+        a watcher can tell a slow run from a dead one."""
+        if self.on_phase is not None and time.perf_counter() - self.last_event >= HEARTBEAT_PERIOD:
+            self.last_event = time.perf_counter()
+            self.emit(self.on_phase)
+
     def housekeeping(self) -> None:
+        self.heartbeat()
         self.next_housekeeping = self.steps + CHUNK_STEPS
         self.next_housekeeping_time = self._data.time + CHUNK_STEPS * self.sim.dt
         self.sim.check_finite()
@@ -439,6 +468,7 @@ class _Runner:
         if self.paced:
             self.pacer.wait(self._data.time)
         self.emit(self.on_phase)
+        self.last_event = time.perf_counter()
 
     def count_phase_steps(self) -> None:
         """Add the steps since the last phase change to the phase they were taken in."""

@@ -177,7 +177,7 @@ def run_jump_call(client, args) -> tuple[int, dict]:
     settings = SimSettings(force_scale=args.force_scale or 0.0, landing_mode=landing)
     action_result = client.simulate(response.design, settings)
     if action_result is None:
-        raise RuntimeError("the sim node did not answer the SimulateJump goal")
+        raise RuntimeError(f"no jump result: {client.last_failure}")
     result = action_result.result
     if result.status == JumpResult.STATUS_REJECTED:
         raise Refused(result.message)
@@ -191,6 +191,7 @@ def cmd_jump(args) -> int:
     if args.force_scale is not None and not (math.isfinite(args.force_scale)
                                              and args.force_scale > 0.0):
         raise Refused(f"--force-scale: must be a finite number > 0, got {args.force_scale!r}")
+    _check_out_file(args.render, ".png", "--render")
     with StackClient("jumpctl_jump") as client:
         with stack_for_call(client, ("design_node", "sim_node", "monitor_node"),
                             client.stack_ready):
@@ -231,18 +232,37 @@ def _progress(total: int, label: str):
                 dynamic_ncols=True)
 
 
-def _check_out_file(path: Optional[str], suffix: str) -> None:
+def _check_out_file(path: Optional[str], suffix: str, option: str = "--out") -> None:
     """Refuse an output file that cannot be written, before any work is done."""
+    import os
     import pathlib
     if path is None:
         return
     target = pathlib.Path(path)
     if not path or target.is_dir():
-        raise Refused(f"--out {path!r}: must name a file, not a folder")
+        raise Refused(f"{option} {path!r}: must name a file, not a folder")
     if target.suffix.lower() != suffix:
-        raise Refused(f"--out {path!r}: must end in {suffix}")
-    if not target.parent.is_dir():
-        raise Refused(f"--out {path!r}: folder {str(target.parent)!r} does not exist")
+        raise Refused(f"{option} {path!r}: must end in {suffix}")
+    folder = target.parent
+    if not folder.is_dir():
+        raise Refused(f"{option} {path!r}: folder {str(folder)!r} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise Refused(f"{option} {path!r}: folder {str(folder)!r} is not writable")
+
+
+def _check_out_folder(path: str, option: str = "--out") -> None:
+    """Refuse an output folder that cannot be made or written, before any work is done."""
+    import os
+    import pathlib
+    if not path:
+        raise Refused(f"{option}: must name a folder")
+    folder = pathlib.Path(path)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise Refused(f"{option} {path!r}: cannot make that folder: {error.strerror}") from None
+    if not os.access(folder, os.W_OK):
+        raise Refused(f"{option} {path!r}: folder is not writable")
 
 
 def cmd_sweep(args) -> int:
@@ -326,11 +346,7 @@ def _sweep_figure(args, scheduler: Optional[str]) -> int:
     if args.figure not in sweep_figures.FIGURES:
         raise Refused(f"--figure: one of {sorted(sweep_figures.FIGURES)}, got {args.figure}")
     out_dir = pathlib.Path(args.out or "out/plots")
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        raise Refused(f"--out {str(out_dir)!r}: cannot make that folder: {error.strerror}") \
-            from None
+    _check_out_folder(str(out_dir))
     total = len(sweep_figures.FIGURES[args.figure][1]())
     start = time.perf_counter()
     with _progress(total, f"Fig. {args.figure}") as bar:
@@ -349,10 +365,15 @@ def _sweep_figure(args, scheduler: Optional[str]) -> int:
 
 def cmd_up(args) -> int:
     from jump_sim_pkg.stack import parse_params, run_foreground
-    return run_foreground(args.auto, parse_params(args.param))
+    try:
+        params = parse_params(args.param)
+    except ValueError as error:
+        raise Refused(str(error)) from None
+    return run_foreground(args.auto, params)
 
 
 def cmd_plot(args) -> int:
+    _check_out_folder(args.out)
     from jump_design_pkg.plots import write_all
     for path in write_all(args.out):
         print(path)

@@ -17,6 +17,7 @@ from jump_design_pkg.runtime import run_node
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpResult, JumpState, JumpVerdict
 
+from jump_sim_pkg import consistency
 from jump_sim_pkg.convert import result_to_dict, verdict_msg
 from jump_sim_pkg.verdict import Tolerances, judge
 
@@ -97,7 +98,13 @@ class MonitorNode(Node):
             design = result.design
             note = " (design not heard on the design topic; judged against the echoed design)"
         try:
-            values = judge(design_msg_to_dict(design), result_to_dict(result), self.tolerances())
+            # against the library's prediction for the robot that was simulated, never the
+            # figures the design carries; a design that contradicts itself fails by name
+            judged, contradiction = consistency.check(design_msg_to_dict(design))
+            values = judge(judged, result_to_dict(result), self.tolerances())
+            if contradiction:
+                values["passed"] = False
+                values["reason"] = f"FAIL: {contradiction}; " + values["reason"]
             values["reason"] += note
         except Exception as error:  # noqa: BLE001 - a bad result must not stop the monitor
             values = {"passed": False, "reason": f"FAIL: the result could not be judged: "

@@ -10,6 +10,8 @@ import importlib.metadata
 import math
 
 MUJOCO_VERSION = importlib.metadata.version("mujoco")  # of the MuJoCo that runs the jumps
+# Slowest pacing a run accepts (0 aside): a thousandth of real time [-].
+MIN_REAL_TIME_FACTOR = 1e-3  # [-]
 
 
 class Phase(enum.IntEnum):
@@ -72,6 +74,10 @@ class SimConfig:
             if value < low or value > high or (strictly_positive and value <= 0.0):
                 bound = "> 0" if strictly_positive else f">= {low:g}"
                 raise ValueError(f"{name}: must be {bound} and <= {high:g}, got {value!r}")
+        if 0.0 < self.real_time_factor < MIN_REAL_TIME_FACTOR:
+            raise ValueError(f"real_time_factor: 0 (as fast as possible) or at least "
+                             f"{MIN_REAL_TIME_FACTOR:g} (a 1 m jump then takes about 15 min), "
+                             f"got {self.real_time_factor!r}")
         if not isinstance(self.landing, Landing):
             raise ValueError(f"landing: must be one of {[m.name for m in Landing]}")
 

@@ -34,6 +34,7 @@ from jump_sim_pkg import convert
 from jump_sim_pkg.cdr import (ClockEncoder, JointStateEncoder, JumpStateEncoder,
                             split_stamp)
 from jump_sim_pkg.jump import Landing, Sample, SimConfig, Status, run_jump
+from jump_sim_pkg.outcome import MIN_REAL_TIME_FACTOR
 from jump_sim_pkg.report import LANDING_NAMES
 
 JOINT_NAMES = ("leg_z", "stroke")  # the MuJoCo joints, in /joint_states order
@@ -200,7 +201,8 @@ class SimNode(Node):
             "1 kHz, and each message delivered costs about 3 us of the run (see bench/)",
             0.0, 1e6))
         self.declare_parameter("real_time_factor", 0.0, _float_param(
-            "0 = as fast as possible, 1 = wall-clock real time [-]", 0.0, 1e3))
+            f"0 = as fast as possible, 1 = wall-clock real time, at least "
+            f"{MIN_REAL_TIME_FACTOR:g} [-]", 0.0, 1e3))
         self.declare_parameter("damping_ratio", 1.0, _float_param(
             "damping ratio of ground contact and end stops [-]; 1 = critical", 1e-3, 100.0))
         self.declare_parameter("max_sim_time", 0.0, _float_param(
@@ -232,6 +234,11 @@ class SimNode(Node):
 
     def _check_parameters(self, params) -> SetParametersResult:
         for param in params:
+            if (param.name == "real_time_factor"
+                    and 0.0 < param.value < MIN_REAL_TIME_FACTOR):
+                return SetParametersResult(successful=False, reason=(
+                    f"real_time_factor: 0 or at least {MIN_REAL_TIME_FACTOR:g}, "
+                    f"got {param.value!r}"))
             if param.name == "landing_mode" and param.value not in LANDING_NAMES:
                 return SetParametersResult(successful=False, reason=(
                     f"landing_mode: must be one of {sorted(LANDING_NAMES)}, "

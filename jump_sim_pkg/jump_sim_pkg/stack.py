@@ -14,6 +14,8 @@ import sys
 import time
 from typing import Optional
 
+from jump_design_pkg.runtime import PARENT_PID_ENV
+
 NODES = {
     "design_node": "jump_design_pkg.design_node",
     "sim_node": "jump_sim_pkg.sim_node",
@@ -32,6 +34,7 @@ def _node_environment() -> dict[str, str]:
     """The environment of a started node: this one, with discovery on this machine unless the
     caller opened it (ROS_AUTOMATIC_DISCOVERY_RANGE set to SUBNET, say)."""
     env = dict(os.environ, PYTHONUNBUFFERED="1")
+    env[PARENT_PID_ENV] = str(os.getpid())
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     return env
 
@@ -51,9 +54,11 @@ class Stack:
             args = [sys.executable, "-m", NODES[name], "--ros-args"]
             for key, value in self.params.get(name, {}).items():
                 args += ["-p", f"{key}:={_ros_value(value)}"]
+            # A session of its own: a terminal's Ctrl-C reaches the launcher alone, which
+            # then stops each node once (stop()); the node also dies with the launcher.
             self.processes[name] = subprocess.Popen(
                 args, stdin=subprocess.DEVNULL, stdout=self.log_file, stderr=self.log_file,
-                env=_node_environment())
+                env=_node_environment(), start_new_session=True)
         return self
 
     def dead(self) -> list[str]:
@@ -94,8 +99,41 @@ def parse_params(items: list[str]) -> dict[str, dict]:
     return params
 
 
+# How long a starting stack looks for one already running in its ROS domain [s]: a new
+# process here discovers a running node after 0.15 s, or, when Fast DDS's first announcements
+# are missed, after 1.8-2.9 s (12 tries); a stack seen only later is not caught.
+DISCOVERY_PROBE = 4.0  # [s]
+
+
+def running_stack_nodes(timeout_sec: float = DISCOVERY_PROBE) -> list[str]:
+    """The stack's nodes that this ROS domain already has: by name in the graph, or by the
+    service or action each serves (endpoints can be discovered before node names are)."""
+    from jump_design_pkg.client import RosClient
+    from jump_design_pkg.wire import DESIGN_SERVICE, SIMULATE_ACTION, SWEEP_ACTION
+    served_by = {DESIGN_SERVICE: "design_node",
+                 f"{SIMULATE_ACTION}/_action/send_goal": "sim_node",
+                 f"{SWEEP_ACTION}/_action/send_goal": "sweep_node"}
+    with RosClient("jump_stack_probe", background=False) as probe:
+        deadline = time.monotonic() + timeout_sec
+        while True:
+            seen = set(probe.nodes_seen(NODES))
+            seen |= {node for name, node in served_by.items()
+                     if probe.node.count_services(name) > 0}  # servers, not clients
+            if seen or time.monotonic() >= deadline:
+                return sorted(seen)
+            time.sleep(0.05)
+
+
 def run_foreground(auto: bool, params: dict[str, dict]) -> int:
-    """Run the stack until Ctrl-C (or SIGTERM) or until a node dies; returns an exit status."""
+    """Run the stack until Ctrl-C (or SIGTERM) or until a node dies; returns an exit status
+    (2: a stack already runs in this ROS domain, whose every goal two stacks would answer)."""
+    running = running_stack_nodes()
+    if running:
+        domain = os.environ.get("ROS_DOMAIN_ID", "0")
+        print(f"jump stack: refused: {', '.join(running)} already running in ROS domain "
+              f"{domain}; stop that stack, or start this one with another ROS_DOMAIN_ID",
+              file=sys.stderr)
+        return 2
     if auto:
         params.setdefault("sim_node", {})["auto_simulate"] = True
         params.setdefault("monitor_node", {})["expect_every_design"] = True

@@ -24,6 +24,7 @@ from typing import Callable, Iterable, Optional, Sequence
 
 from jump_design_pkg import model, quantities
 
+from jump_sim_pkg import consistency
 from jump_sim_pkg.jump import Landing, SimConfig, Status, run_jump
 from jump_sim_pkg.report import sim_report
 from jump_sim_pkg.robot import RobotSpec
@@ -163,8 +164,13 @@ def run_point(point: DesignPoint, settings: SweepSettings, index: int = 0) -> di
     config = dataclasses.replace(settings.config, force_scale=point.force_scale)
     outcome = run_jump(RobotSpec.of_design(design), config)
     sim = sim_report(outcome, report["l_acc"], report["P_buc"])
+    # judged as the monitor judges: against the prediction for the robot simulated
+    judged, contradiction = consistency.check(report)
+    verdict = judge(judged, sim, settings.tolerances)
+    if contradiction:  # the library's own designs agree with themselves; kept for symmetry
+        verdict["passed"], verdict["reason"] = False, f"FAIL: {contradiction}; {verdict['reason']}"
     return {"index": index, "point": dataclasses.asdict(point), "design": report, "sim": sim,
-            "verdict": judge(report, sim, settings.tolerances)}
+            "verdict": verdict}
 
 
 def _unliftable(point: DesignPoint, settings: SweepSettings) -> Optional[model.Design]:

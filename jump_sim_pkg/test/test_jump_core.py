@@ -249,3 +249,20 @@ def test_mujoco_constraints_have_the_leg_stiffness_at_any_damping(damping_ratio)
         kinds.add(int(kind))
     assert kinds == {int(mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT),
                      int(mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS)}
+
+
+def test_a_slow_paced_run_is_cancelled_at_once_and_too_slow_a_pace_is_refused():
+    # a thousandth of real time holds each step for long stretches of wall time; the pacer
+    # sleeps in slices and asks between them
+    asked = []
+
+    def stop() -> bool:
+        asked.append(time.perf_counter())
+        return len(asked) > 3
+
+    start = time.perf_counter()
+    out = run_jump(robot_of(designed(1.0)), SimConfig(real_time_factor=1e-3), should_stop=stop)
+    assert out.status == Status.CANCELLED
+    assert time.perf_counter() - start < 5.0
+    with pytest.raises(ValueError, match="real_time_factor"):
+        SimConfig(real_time_factor=1e-7).check()

@@ -7,7 +7,7 @@ import math
 import pytest
 
 from jump_design_pkg import model, quantities
-from jump_sim_pkg import sweep
+from jump_sim_pkg import consistency, sweep
 from jump_sim_pkg.jump import Landing, SimConfig, Status, run_jump
 from jump_sim_pkg.report import sim_report
 from jump_sim_pkg.robot import RobotSpec
@@ -30,7 +30,7 @@ def test_a_row_is_bit_for_bit_what_run_jump_and_judge_give_for_that_design_alone
     sim = sim_report(alone, float(design.l_acc), float(design.P_buc))
     assert row["design"] == report
     assert without_wall_time(row)["sim"] == {k: v for k, v in sim.items() if k != "wall_time"}
-    assert row["verdict"] == judge(report, row["sim"], Tolerances())
+    assert row["verdict"] == judge(consistency.check(report)[0], row["sim"], Tolerances())
     assert row["sim"]["status"] == Status.OK and row["sim"]["steps"] > 1000
     assert not row["verdict"]["passed"]  # 95 % of F misses the prediction by about 10 %
 

@@ -1,0 +1,183 @@
+"""Faults and hostile neighbours: the launcher's children die with it, Ctrl-C to a terminal's
+process group stops the stack cleanly, a second stack in one domain is refused, and the
+command line refuses bad output paths and parameters before any work, in one line."""
+
+import os
+import pathlib
+import signal
+import subprocess
+import time
+
+import pytest
+
+from conftest import run_jumpctl
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+READY = 30.0  # [s]
+
+
+def _children(pid: int) -> list[int]:
+    out = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True).stdout
+    return [int(child) for child in out.split()]
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    stat = pathlib.Path(f"/proc/{pid}/stat")
+    return not (stat.exists() and stat.read_text().split()[2] == "Z")  # a zombie is gone
+
+
+def _start_up(stack_client, **popen) -> tuple[subprocess.Popen, list[int]]:
+    up = subprocess.Popen([str(ROOT / "jumpctl"), "up"], stdin=subprocess.DEVNULL,
+                          start_new_session=True, **popen)
+    assert stack_client.stack_ready(READY), "jumpctl up did not bring the stack up"
+    children = _children(up.pid)
+    assert len(children) == 4, children
+    return up, children
+
+
+def test_nodes_die_with_a_launcher_killed_by_sigkill(stack_client):
+    up, children = _start_up(stack_client, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL)
+    try:
+        up.send_signal(signal.SIGKILL)
+        up.wait(timeout=10)
+        deadline = time.monotonic() + 10.0
+        while any(_alive(pid) for pid in children) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not [pid for pid in children if _alive(pid)], "orphaned nodes"
+    finally:
+        for pid in children:
+            if _alive(pid):
+                os.kill(pid, signal.SIGKILL)
+
+
+def test_ctrl_c_to_the_process_group_stops_the_stack_without_a_traceback(stack_client,
+                                                                         tmp_path):
+    log = (tmp_path / "up.log").open("w+")
+    up, children = _start_up(stack_client, stdout=log, stderr=subprocess.STDOUT)
+    try:
+        os.killpg(up.pid, signal.SIGINT)  # what a terminal's Ctrl-C does
+        assert up.wait(timeout=15) == 0
+        deadline = time.monotonic() + 10.0
+        while any(_alive(pid) for pid in children) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not [pid for pid in children if _alive(pid)]
+        log.seek(0)
+        text = log.read()
+        assert "Traceback" not in text and "KeyboardInterrupt" not in text, text
+    finally:
+        if up.poll() is None:
+            os.killpg(up.pid, signal.SIGKILL)
+        for pid in children:
+            if _alive(pid):
+                os.kill(pid, signal.SIGKILL)
+
+
+def test_a_second_stack_in_the_same_domain_is_refused_naming_the_running_one(start_stack,
+                                                                            stack_client):
+    start_stack(nodes=("design_node",))
+    assert stack_client.wait_for_service(READY)
+    second = subprocess.Popen([str(ROOT / "jumpctl"), "up"], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        stdout, stderr = second.communicate(timeout=60)
+    finally:
+        if second.poll() is None:  # it started a stack after all: stop it, then fail
+            os.killpg(second.pid, signal.SIGINT)
+            stdout, stderr = second.communicate(timeout=30)
+    second.stderr = stderr
+    assert second.returncode == 2, second.stderr
+    assert "design_node already running" in second.stderr
+    assert "Traceback" not in second.stderr
+
+
+@pytest.mark.parametrize("args, named", [
+    (["jump", "--jump-rate", "1", "--leg-length", "0.1", "--render", "/nonexistent/d/x.png"],
+     "--render"),
+    (["jump", "--jump-rate", "1", "--leg-length", "0.1", "--render", "x.txt"], "--render"),
+    (["jump", "--jump-rate", "1", "--leg-length", "0.1", "--render", ""], "--render"),
+    (["jump", "--jump-rate", "1", "--leg-length", "0.1", "--render", "/tmp"], "--render"),
+    (["up", "--param", "foo"], "--param"),
+    (["up", "--param", "bogus_node:x=1"], "--param"),
+    (["plot", "--out", "/proc/nope"], "--out"),
+])
+def test_bad_command_lines_exit_2_with_one_line_and_no_traceback(args, named):
+    done = run_jumpctl(*args, timeout=60.0)
+    assert done.returncode == 2, (done.stdout, done.stderr)
+    lines = [line for line in done.stderr.splitlines() if line.startswith("jumpctl:")]
+    assert len(lines) == 1 and named in lines[0], done.stderr
+    assert "Traceback" not in done.stderr
+
+
+@pytest.mark.parametrize("field, tamper", [
+    ("total_mass", lambda d: setattr(d, "total_mass", 100.0 * d.total_mass)),
+    ("buckling_load", lambda d: setattr(d, "buckling_load", float("inf"))),
+    ("predicted_h_max", lambda d: setattr(d, "predicted_h_max", 2.0 * d.predicted_h_max)),
+])
+def test_a_design_that_contradicts_itself_fails_by_name(start_stack, stack_client, field,
+                                                        tamper):
+    from jump_msgs_defs.msg import SimSettings
+    from jump_msgs_defs.srv import ComputeDesign
+
+    start_stack()
+    assert stack_client.stack_ready(READY)
+    design = stack_client.design(ComputeDesign.Request(jump_rate=0.92, leg_length=0.01,
+                                                       mass_rate=1.9)).design
+    design.design_id += "-tampered"
+    tamper(design)
+    settings = SimSettings(landing_mode=SimSettings.LANDING_NONE)
+    assert stack_client.simulate(design, settings).success  # the robot itself jumps fine
+    verdict = stack_client.verdict(design.design_id, timeout_sec=10.0)
+    assert verdict is not None and not verdict.passed
+    assert field in verdict.reason and "contradicts itself" in verdict.reason, verdict.reason
+    # judged against the robot that was simulated: its real buckling load, its real h_max
+    assert 0.0 < verdict.buckling_load < 1.0 and abs(verdict.h_max_rel_error) < 5e-4
+
+
+def test_a_client_gives_up_on_a_run_whose_sim_node_was_killed(start_stack, stack_client):
+    import threading
+    from jump_msgs_defs.msg import SimSettings
+    from jump_msgs_defs.srv import ComputeDesign
+
+    stack = start_stack(params={"sim_node": {"real_time_factor": 0.05},
+                                "monitor_node": {"result_timeout": 3.0}})
+    assert stack_client.stack_ready(READY)
+    design = stack_client.design(ComputeDesign.Request(jump_rate=0.92, leg_length=1.0,
+                                                       mass_rate=1.9)).design
+    answer = []
+    caller = threading.Thread(target=lambda: answer.append(
+        stack_client.simulate(design, SimSettings(), timeout_sec=120.0)))
+    caller.start()
+    time.sleep(2.0)  # under way, paced at a twentieth of real time
+    stack.processes["sim_node"].kill()
+    killed = time.monotonic()
+    caller.join(30.0)
+    assert answer == [None], answer
+    assert time.monotonic() - killed < 3.0 + 2.0  # the monitor's timeout and a margin
+    assert "gone" in stack_client.last_failure, stack_client.last_failure
+
+
+def test_a_slow_healthy_run_is_not_reported_missing(start_stack, stack_client):
+    from jump_msgs_defs.msg import JumpVerdict, SimSettings
+    from jump_msgs_defs.srv import ComputeDesign
+    from jump_design_pkg.wire import VERDICT_QOS, VERDICT_TOPIC
+
+    start_stack(params={"sim_node": {"real_time_factor": 0.25},
+                        "monitor_node": {"result_timeout": 1.5}})
+    assert stack_client.stack_ready(READY)
+    verdicts = []
+    stack_client.node.create_subscription(JumpVerdict, VERDICT_TOPIC, verdicts.append,
+                                          VERDICT_QOS)
+    design = stack_client.design(ComputeDesign.Request(jump_rate=0.92, leg_length=1.0,
+                                                       mass_rate=1.9)).design
+    # its rise alone takes 1.7 s of wall time at a quarter of real time: longer than 1.5 s
+    result = stack_client.simulate(design, SimSettings(landing_mode=SimSettings.LANDING_NONE))
+    assert result is not None and result.success, stack_client.last_failure
+    verdict = stack_client.verdict(design.design_id, timeout_sec=10.0)
+    assert verdict is not None and verdict.passed, verdict
+    ours = [v for v in verdicts if v.design_id == design.design_id]
+    assert ours and not any(v.missing for v in ours), [v.reason for v in ours]
