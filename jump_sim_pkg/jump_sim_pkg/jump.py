@@ -46,6 +46,10 @@ BRAKE_GAIN = 50.0  # [-]
 # Smallest timestep the policy may choose, in sqrt(l/g), and most steps one run may take: a
 # robot whose time scales need more is refused rather than left to run for hours.
 MIN_TIMESTEP = 1e-8  # [sqrt(l/g)]
+# Highest rise a simulated robot may be able to reach, in leg lengths: J^ of about 1000 (the
+# paper's example is 0.92). Higher, the landing alone outruns MAX_STEPS (J^ = 1e6 at 0.1 m
+# took 13 s to reach it); such a design is refused at once.
+MAX_RISE = 1000.0  # [l]
 MAX_STEPS = 5_000_000  # [-]
 # The middle of the stroke is smooth: the body accelerates under a constant force while the
 # leg stands on the ground under a constant load (F and its own weight), so it is stepped with
@@ -395,6 +399,11 @@ class _Runner:
         self.settle_time = SETTLE_CONTACT_TIMES * ts.contact
         # the height all the stroke's work could reach: an upper bound of h_max [l]
         h_bound = max(1.0, sim.force * sim.l_acc / (sim.m_body + sim.m_leg))
+        if h_bound > MAX_RISE:
+            raise ValueError(
+                f"design: its stroke's work could lift it {h_bound * s.length:.3g} m, "
+                f"{h_bound:.3g} leg lengths; the simulation takes robots up to {MAX_RISE:g} "
+                f"(its step budget holds their flight and landing)")
         if sim.config.max_sim_time > 0.0:
             self.t_end = sim.config.max_sim_time / s.time
         else:  # generous: the stroke, the highest flight, settling

@@ -266,3 +266,12 @@ def test_a_slow_paced_run_is_cancelled_at_once_and_too_slow_a_pace_is_refused():
     assert time.perf_counter() - start < 5.0
     with pytest.raises(ValueError, match="real_time_factor"):
         SimConfig(real_time_factor=1e-7).check()
+
+
+def test_a_robot_that_could_rise_more_than_a_thousand_leg_lengths_is_refused_at_once():
+    start = time.perf_counter()
+    out = run_jump(robot_of(designed(0.1, 1e6, 1.9)), SimConfig())
+    assert out.status == Status.REJECTED and "leg lengths" in out.message, out.message
+    assert time.perf_counter() - start < 1.0
+    assert run_jump(robot_of(designed(0.1, 300.0, 1.9)),
+                    SimConfig(landing=Landing.NONE)).status == Status.OK
