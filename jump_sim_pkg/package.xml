@@ -25,6 +25,9 @@
        installs libosmesa6-dev, which brings the libosmesa6 library. -->
   <exec_depend>libosmesa6-dev</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
+  <!-- Dask distributed (sweeps) has no rosdep key: requirements.txt pins it (pip install
+       "dask[distributed]"). -->
   <exec_depend>action_msgs</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

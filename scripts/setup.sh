@@ -37,8 +37,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   fi
   echo "setup: installing system packages: ${missing[*]} (apt-get)" >&2
   mkdir -p "$ROOT/log"
-  if ! { "${sudo[@]}" apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
-        "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"; } \
+  if ! { "${sudo[@]}" apt-get update -qq && "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive \
+        apt-get install -y -qq --no-install-recommends "${missing[@]}"; } \
       > "$ROOT/log/apt-get.log" 2>&1; then
     tail -n 20 "$ROOT/log/apt-get.log" >&2
     echo "setup: apt-get install ${missing[*]} failed; full log in log/apt-get.log" >&2

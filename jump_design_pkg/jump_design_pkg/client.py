@@ -16,6 +16,7 @@ from typing import Callable, Optional
 
 import rclpy
 from rclpy.context import Context
+from rclpy.signals import SignalHandlerOptions
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -53,9 +54,11 @@ def wait_for(future: Future, timeout_sec: float) -> bool:
 class RosClient:
     """A node in its own context; close() destroys everything it made."""
 
-    def __init__(self, name: str, background: bool = True) -> None:
+    def __init__(self, name: str, background: bool = True, handle_signals: bool = True) -> None:
         self.context = Context()
-        rclpy.init(context=self.context)
+        # handle_signals=False leaves SIGINT and SIGTERM to the caller's own handlers
+        rclpy.init(context=self.context, signal_handler_options=(
+            SignalHandlerOptions.ALL if handle_signals else SignalHandlerOptions.NO))
         self.node = Node(name, context=self.context)
         self._thread: Optional[threading.Thread] = None
         self._spin_lock = threading.Lock()  # one caller's thread spins the executor at a time

@@ -8,6 +8,7 @@ import sys
 from typing import Callable, Optional
 
 import rclpy
+from rclpy.exceptions import ParameterException
 from rclpy.executors import Executor, ExternalShutdownException
 from rclpy.node import Node
 
@@ -45,7 +46,16 @@ def run_node(make_node: Callable[[], Node], args=None,
     """
     _die_with_launcher()
     rclpy.init(args=args)
-    node = make_node()
+    try:
+        node = make_node()
+    except (ParameterException, ValueError) as error:  # a value given at start-up refused
+        print(f"{getattr(make_node, '__name__', 'node')}: refused: {error}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
+    except RCLError:
+        if rclpy.ok():
+            raise
+        return  # stopped (SIGINT, SIGTERM) while it was being built
     executor = make_executor() if make_executor is not None else None
     try:
         if executor is None:

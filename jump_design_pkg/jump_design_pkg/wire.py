@@ -25,3 +25,24 @@ SWEEP_ID_PREFIX = "sweep"
 
 # The node names the stack starts, as `jumpctl up` and the launch file name them.
 NODE_NAMES = ("design_node", "sim_node", "monitor_node", "sweep_node")
+
+# Every parameter each node declares, with its type, so that a launcher can check what it is
+# given before it starts anything (test_parameters.py pins this to the nodes themselves).
+# Each node still checks ranges itself, at declaration.
+NODE_PARAMETERS: dict[str, dict[str, type]] = {
+    "design_node": {name: float for name in ("k_loa", "k_act", "n", "rho_fra", "e",
+                                              "lacc_ratio", "g")},
+    "sim_node": {"force_scale": float, "timestep": float, "flight_timestep": float,
+                 "landing_mode": str, "publish_rate": float, "clock_rate": float,
+                 "joint_state_rate": float, "real_time_factor": float, "damping_ratio": float,
+                 "max_sim_time": float, "auto_simulate": bool},
+    "monitor_node": {"h_max_tolerance": float, "jump_rate_tolerance": float,
+                     "v_liftoff_tolerance": float, "e_los_tolerance": float,
+                     "result_timeout": float, "expect_every_design": bool},
+    "sweep_node": {"workers": int, "scheduler": str},
+}
+# The sim node's landing_mode values (jump_sim_pkg.report.LANDING_NAMES; test_contract pins them).
+LANDING_MODES = ("brake", "locked", "none")
+# Every node has rclpy's own too.
+COMMON_PARAMETERS: dict[str, type] = {"use_sim_time": bool,
+                                      "start_type_description_service": bool}

@@ -132,7 +132,8 @@ class StackClient(DesignClient):
     def sweep(self, goal: SimulateSweep.Goal, on_feedback=None,
               timeout_sec: float = 3600.0) -> Optional[SimulateSweep.Result]:
         """Send a SimulateSweep goal and wait for its result; on_feedback(feedback) gets each
-        row's progress. None when no sweep node accepted it or no result came in time."""
+        row's progress. None when no sweep node accepted it, no result came in time, or the
+        sweep node has left the graph for SERVER_GONE_AFTER."""
         if self._sweep is None:
             self._sweep = _SerialActionClient(self.node, SimulateSweep, SWEEP_ACTION)
             if not poll_until(self._sweep.server_is_ready, 10.0, self.context):
@@ -143,9 +144,17 @@ class StackClient(DesignClient):
             return None
         self.last_sweep_goal = goal_future.result()
         result_future = self.last_sweep_goal.get_result_async()
-        if not self.wait(result_future, timeout_sec):
-            self.last_sweep_goal.cancel_goal_async()
-            return None
+        deadline, gone_since = time.monotonic() + timeout_sec, None
+        while not self.wait(result_future, WATCH_PERIOD):
+            now = time.monotonic()
+            if self._sweep.server_is_ready():
+                gone_since = None
+            else:
+                gone_since = now if gone_since is None else gone_since
+            if now >= deadline or (gone_since is not None
+                                   and now - gone_since >= SERVER_GONE_AFTER):
+                self.last_sweep_goal.cancel_goal_async()
+                return None
         return result_future.result().result
 
     def verdict(self, design_id: str, timeout_sec: float = 10.0) -> Optional[JumpVerdict]:

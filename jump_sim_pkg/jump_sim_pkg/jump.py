@@ -238,7 +238,8 @@ class JumpSimulation:
         self.model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
 
     def use_flight_steps(self, flight: bool) -> None:
-        """RK4 at the flight timestep (free flight), or Euler at the fine one (everything else)."""
+        """RK4 at the flight timestep (coarse free flight), or Euler at the fine one (on the
+        ground and at impacts; the fine flight steps and the held-leg steps are RK4 too)."""
         opt = self.model.opt
         if flight:
             opt.integrator, opt.timestep = mujoco.mjtIntegrator.mjINT_RK4, self.flight_dt
@@ -426,7 +427,9 @@ class _Runner:
         self.steps += steps
         now = self._data.time
         if now >= self.next_sample:
-            self.next_sample += self.sample_dt
+            # the next period on, or now: a step longer than the period (mid-stroke) does not
+            # leave the schedule behind, to catch up later in a burst
+            self.next_sample = max(self.next_sample + self.sample_dt, now)
             if self.on_sample is not None:
                 if self.paced:  # no sample before its wall-clock time
                     self.pacer.wait(now)
@@ -636,10 +639,9 @@ class _Runner:
         q, v = sim.qpos[sim._stroke_q], -sim.qvel[sim._stroke_v]  # v > 0: closing the stroke
         if decel <= 0.0 or v <= 0.0:
             return 0.0
-        if v * v < 2.0 * decel * q:  # stops before the lower end stop, at the soonest
-            end = v / decel
-        else:  # reaches the end stop, at the soonest
-            end = min((v - math.sqrt(max(v * v - 2.0 * decel * q, 0.0))) / decel, q / v)
+        # the soonest the body may stop (the brake at its most) or reach the lower end stop
+        # (the brake holds at least its weight: no faster than it moves now)
+        end = min(v / decel, q / v)
         end -= FINE_APPROACH_CONTACT_TIMES * sim.time_scales.contact
         return self.held_steps(int(end / sim.mid_stroke_dt))
 

@@ -24,11 +24,11 @@ from typing import Optional
 
 from jump_design_pkg import convert as design_convert
 from jump_design_pkg import quantities
+from jump_design_pkg.wire import LANDING_MODES
 from jump_msgs_defs.msg import JumpResult, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
 
 EXIT_OK, EXIT_FAILED, EXIT_REFUSED = 0, 1, 2
-LANDING_CHOICES = ("brake", "locked", "none")  # report.LANDING_NAMES (test_jumpctl pins them)
 DISCOVERY_WAIT = 1.0  # how long a running stack has to answer before one is started [s]
 START_WAIT = 20.0  # how long a started node may take to come up [s]
 
@@ -272,11 +272,11 @@ def cmd_sweep(args) -> int:
     import time
     from jump_sim_pkg import sweep
     scheduler = args.scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
-    if args.workers is not None and args.workers < 1:
-        raise Refused(f"--workers: must be >= 1, got {args.workers}")
+    if args.workers is not None and not 1 <= args.workers <= sweep.MAX_WORKERS:
+        raise Refused(f"--workers: must be 1 to {sweep.MAX_WORKERS}, got {args.workers}")
     if args.figure is not None:
         return _sweep_figure(args, scheduler)
-    _check_out_file(args.out, ".csv")
+    _check_out_file(args.out, ".jsonl" if args.json else ".csv")
     request = design_request(argparse.Namespace(jump_rate=None, leg_length=1.0, mass_rate=None,
                                                 set=args.set))
     from jump_design_pkg import model
@@ -304,8 +304,9 @@ def cmd_sweep(args) -> int:
         workers = 1  # a cluster costs more to start than a handful of jumps take
     start = time.perf_counter()
     with _progress(len(points), "sweep") as bar:
-        rows = sweep.run_sweep(points, settings, workers=workers, scheduler=scheduler,
-                               on_row=lambda row: bar.update(1))
+        rows = _on_cluster(lambda: sweep.run_sweep(points, settings, workers=workers,
+                                                   scheduler=scheduler,
+                                                   on_row=lambda row: bar.update(1)), scheduler)
     wall = time.perf_counter() - start
     out = open(args.out, "w", newline="") if args.out else sys.stdout
     try:
@@ -326,6 +327,20 @@ def cmd_sweep(args) -> int:
 
 def _percent(fraction: float) -> str:
     return f"{100 * fraction:.4f} %" if math.isfinite(fraction) else "none (no jump measured)"
+
+
+def _on_cluster(work, scheduler: Optional[str]):
+    """work(), with a scheduler that cannot be reached or parsed reported in one line."""
+    from jump_sim_pkg.sweep import GridError
+    try:
+        return work()
+    except GridError as error:
+        raise Refused(str(error)) from None
+    except ValueError as error:  # a malformed address
+        raise Refused(f"--scheduler {scheduler!r}: {error}") from None
+    except (OSError, TimeoutError) as error:
+        raise RuntimeError(f"the Dask scheduler {scheduler!r} cannot be reached: "
+                           f"{type(error).__name__}: {error}") from None
 
 
 def _summary_line(summary: dict, out: Optional[str]) -> str:
@@ -350,8 +365,9 @@ def _sweep_figure(args, scheduler: Optional[str]) -> int:
     total = len(sweep_figures.FIGURES[args.figure][1]())
     start = time.perf_counter()
     with _progress(total, f"Fig. {args.figure}") as bar:
-        path, rows = sweep_figures.write_figure(args.figure, out_dir, args.workers, scheduler,
-                                                on_row=lambda row: bar.update(1))
+        path, rows = _on_cluster(lambda: sweep_figures.write_figure(
+            args.figure, out_dir, args.workers, scheduler, on_row=lambda row: bar.update(1)),
+            scheduler)
     print(_summary_line(sweep.summary(rows, time.perf_counter() - start), None),
           file=sys.stderr)
     print(path)
@@ -405,7 +421,7 @@ def build_parser() -> argparse.ArgumentParser:
     design_args(p)
     p.add_argument("--force-scale", type=_number, default=None,
                    help="the actuator delivers force_scale * F [-] (default: the node's, 1)")
-    p.add_argument("--landing", choices=LANDING_CHOICES, default=None,
+    p.add_argument("--landing", choices=LANDING_MODES, default=None,
                    help="landing model (default: the sim node's parameter, brake)")
     p.add_argument("--render", metavar="FILE.png", help="also write a filmstrip and a plot")
     p.set_defaults(func=cmd_jump)
@@ -425,14 +441,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force-scale", metavar="V", help="force_scale values [-] (default 1)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="a design constant for every row: " + " ".join(_CONSTANT_FIELDS))
-    p.add_argument("--landing", choices=LANDING_CHOICES, default=None,
+    p.add_argument("--landing", choices=LANDING_MODES, default=None,
                    help="landing model (default brake)")
     p.add_argument("--workers", type=int, default=None,
                    help="local Dask workers (default: one per core); 1 = in this process")
     p.add_argument("--scheduler", metavar="ADDR", default=None,
                    help="an existing Dask scheduler, e.g. tcp://host:8786")
     p.add_argument("--out", metavar="FILE.csv",
-                   help="write the table here (with --figure: the folder of the PNG)")
+                   help="write the table here, FILE.csv (with --json: FILE.jsonl; with "
+                        "--figure: the folder of the PNG)")
     p.add_argument("--json", action="store_true",
                    help="one JSON object per row, as `jumpctl jump --json` prints")
     p.add_argument("--figure", type=int, choices=[5, 8], default=None,

@@ -66,7 +66,8 @@ class MonitorNode(Node):
         self._designs[design.design_id] = design
         while len(self._designs) > KEPT_DESIGNS:
             self._designs.popitem(last=False)
-        if self.get_parameter("expect_every_design").value:
+        if (self.get_parameter("expect_every_design").value
+                and design.design_id not in self._finished):  # its result may come first
             self._arm(design.design_id)
 
     def _on_phase(self, state: JumpState) -> None:
@@ -101,6 +102,8 @@ class MonitorNode(Node):
             # against the library's prediction for the robot that was simulated, never the
             # figures the design carries; a design that contradicts itself fails by name
             judged, contradiction = consistency.check(design_msg_to_dict(design))
+            if result.status == JumpResult.STATUS_REJECTED:  # nothing was simulated
+                judged, contradiction = design_msg_to_dict(design), ""
             values = judge(judged, result_to_dict(result), self.tolerances())
             if contradiction:
                 values["passed"] = False

@@ -120,7 +120,7 @@ class JumpOutcome:
     t_touchdown: float = 0.0
     t_settled: float = 0.0
     steps: int = 0  # all MuJoCo steps
-    flight_steps: int = 0  # of which RK4 steps in free flight
+    flight_steps: int = 0  # of which coarse RK4 steps in free flight
     steps_by_phase: dict = dataclasses.field(default_factory=dict)  # Phase name -> steps
     sim_time: float = 0.0  # sim time the run covered [s]
     wall_time: float = 0.0  # [s]

@@ -210,6 +210,12 @@ class SimNode(Node):
         self.declare_parameter("auto_simulate", False, ParameterDescriptor(
             description=f"simulate every design published on {DESIGN_TOPIC} (but a sweep's "
                         "rows, which the sweep node has jumped)"))
+        # The values given at start-up are checked as later changes are (rclpy checks only
+        # the declared ranges of those).
+        checked = self._check_parameters([self.get_parameter(name) for name in
+                                          ("landing_mode", "real_time_factor")])
+        if not checked.successful:
+            raise ValueError(checked.reason)
         self.add_on_set_parameters_callback(self._check_parameters)
 
         self._joint_pub = self.create_publisher(JointState, JOINT_STATES_TOPIC, JOINT_STATES_QOS)

@@ -7,6 +7,7 @@ full ROS 2 install `ros2 launch jump_sim_pkg jump_stack.launch.py` starts the sa
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import signal
 import subprocess
@@ -15,6 +16,7 @@ import time
 from typing import Optional
 
 from jump_design_pkg.runtime import PARENT_PID_ENV
+from jump_design_pkg.wire import COMMON_PARAMETERS, LANDING_MODES, NODE_PARAMETERS
 
 NODES = {
     "design_node": "jump_design_pkg.design_node",
@@ -25,8 +27,14 @@ NODES = {
 
 
 def _ros_value(value) -> str:
+    """A value as `--ros-args -p` reads it (YAML): a float keeps its decimal point, so that a
+    node that declares a double gets one; a string is quoted."""
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, str):
+        return "'" + value.replace("'", "''") + "'"
     return str(value)
 
 
@@ -66,10 +74,14 @@ class Stack:
         return [name for name, proc in self.processes.items() if proc.poll() is not None]
 
     def stop(self, timeout: float = 5.0) -> None:
-        """SIGINT every node, wait, then SIGKILL whatever is left; never leaves a process."""
+        """SIGTERM every node, wait, then SIGKILL whatever is left; never leaves a process.
+
+        SIGTERM rather than SIGINT: a node still importing ends at once and quietly (Python's
+        default SIGINT handler raised KeyboardInterrupt there, with a traceback); a node that
+        runs shuts down through rclpy's handler either way."""
         for proc in self.processes.values():
             if proc.poll() is None:
-                proc.send_signal(signal.SIGINT)
+                proc.send_signal(signal.SIGTERM)
         deadline = time.monotonic() + timeout
         for proc in self.processes.values():
             try:
@@ -86,8 +98,35 @@ class Stack:
         self.stop()
 
 
+def _typed(option: str, node: str, name: str, text: str):
+    """A --param value as the type its node declares; ValueError says why not."""
+    kind = {**NODE_PARAMETERS[node], **COMMON_PARAMETERS}.get(name)
+    if kind is None:
+        raise ValueError(f"--param {option!r}: {node} has no parameter {name!r}; it has "
+                         f"{', '.join(sorted(NODE_PARAMETERS[node]))}")
+    if kind is bool:
+        if text.lower() not in ("true", "false"):
+            raise ValueError(f"--param {option!r}: {name} is true or false, got {text!r}")
+        return text.lower() == "true"
+    if kind is str:
+        if name == "landing_mode" and text not in LANDING_MODES:
+            raise ValueError(f"--param {option!r}: landing_mode is one of "
+                             f"{', '.join(LANDING_MODES)}, got {text!r}")
+        return text
+    try:
+        value = kind(text)  # an integer where a double is declared is that double
+    except ValueError:
+        raise ValueError(f"--param {option!r}: {name} is {'an integer' if kind is int else 'a number'}"
+                         f", got {text!r}") from None
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ValueError(f"--param {option!r}: {name} must be finite, got {text!r}")
+    return value
+
+
 def parse_params(items: list[str]) -> dict[str, dict]:
-    """NODE:NAME=VALUE items (VALUE as YAML would read it) into {node: {name: value}}."""
+    """NODE:NAME=VALUE items into {node: {name: value}}, each value of the type its node
+    declares; ValueError names the item and the reason (an unknown node or parameter, a value
+    of the wrong type). The nodes check ranges themselves when they start."""
     params: dict[str, dict] = {}
     for item in items:
         node, sep, rest = item.partition(":")
@@ -95,7 +134,7 @@ def parse_params(items: list[str]) -> dict[str, dict]:
         if not sep or not eq or node not in NODES or not name:
             raise ValueError(f"--param {item!r}: expected NODE:NAME=VALUE with NODE one of "
                              f"{', '.join(NODES)}")
-        params.setdefault(node, {})[name] = value
+        params.setdefault(node, {})[name] = _typed(item, node, name, value)
     return params
 
 
@@ -113,7 +152,7 @@ def running_stack_nodes(timeout_sec: float = DISCOVERY_PROBE) -> list[str]:
     served_by = {DESIGN_SERVICE: "design_node",
                  f"{SIMULATE_ACTION}/_action/send_goal": "sim_node",
                  f"{SWEEP_ACTION}/_action/send_goal": "sweep_node"}
-    with RosClient("jump_stack_probe", background=False) as probe:
+    with RosClient("jump_stack_probe", background=False, handle_signals=False) as probe:
         deadline = time.monotonic() + timeout_sec
         while True:
             seen = set(probe.nodes_seen(NODES))
@@ -124,10 +163,40 @@ def running_stack_nodes(timeout_sec: float = DISCOVERY_PROBE) -> list[str]:
             time.sleep(0.05)
 
 
+START_WAIT = 30.0  # [s] for every started node to be in the ROS graph
+
+
+def _wait_until_up(stack: "Stack") -> list[str]:
+    """Wait until every node of the stack is in the ROS graph; the names of those whose
+    process ended first (a node refuses a parameter out of its range by ending)."""
+    from jump_design_pkg.client import RosClient
+    with RosClient("jump_stack_start", background=False, handle_signals=False) as probe:
+        deadline = time.monotonic() + START_WAIT
+        while time.monotonic() < deadline:
+            dead = stack.dead()
+            if dead:
+                return dead
+            if set(probe.nodes_seen(stack.nodes)) == set(stack.nodes):
+                return []
+            time.sleep(0.05)
+    return stack.dead()
+
+
 def run_foreground(auto: bool, params: dict[str, dict]) -> int:
     """Run the stack until Ctrl-C (or SIGTERM) or until a node dies; returns an exit status
     (2: a stack already runs in this ROS domain, whose every goal two stacks would answer)."""
-    running = running_stack_nodes()
+    def interrupt(*_) -> None:
+        raise KeyboardInterrupt()
+
+    # Explicitly, also where the shell started us with SIGINT ignored (a background job); set
+    # before anything starts, so that a Ctrl-C at any point stops what has started (the probes
+    # leave signals to these handlers).
+    signal.signal(signal.SIGINT, interrupt)
+    signal.signal(signal.SIGTERM, interrupt)
+    try:
+        running = running_stack_nodes()
+    except KeyboardInterrupt:
+        return 0
     if running:
         domain = os.environ.get("ROS_DOMAIN_ID", "0")
         print(f"jump stack: refused: {', '.join(running)} already running in ROS domain "
@@ -137,17 +206,17 @@ def run_foreground(auto: bool, params: dict[str, dict]) -> int:
     if auto:
         params.setdefault("sim_node", {})["auto_simulate"] = True
         params.setdefault("monitor_node", {})["expect_every_design"] = True
-    stack = Stack(params=params).start()
-    print(f"jump stack up: {', '.join(stack.nodes)}"
-          f"{' (auto: every design is simulated)' if auto else ''}; Ctrl-C stops it",
-          flush=True)
-    def interrupt(*_) -> None:
-        raise KeyboardInterrupt()
-
-    # Explicitly, also where the shell started us with SIGINT ignored (a background job).
-    signal.signal(signal.SIGINT, interrupt)
-    signal.signal(signal.SIGTERM, interrupt)
+    stack = Stack(params=params)
     try:
+        stack.start()
+        failed = _wait_until_up(stack)
+        if failed:
+            print(f"jump stack: refused: {', '.join(failed)} did not start (a parameter it "
+                  f"refused? its message is above); stopping the rest", file=sys.stderr)
+            return 2
+        print(f"jump stack up: {', '.join(stack.nodes)}"
+              f"{' (auto: every design is simulated)' if auto else ''}; Ctrl-C stops it",
+              flush=True)
         while True:
             dead = stack.dead()
             if dead:

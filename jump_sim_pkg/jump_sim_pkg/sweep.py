@@ -38,6 +38,9 @@ MAX_ROWS = 100_000  # [-]
 # about TASKS_PER_WORKER tasks for each worker, within [1, MAX_BATCH] designs each.
 TASKS_PER_WORKER = 8  # [-]
 MAX_BATCH = 32  # [designs]
+# Most local workers a sweep starts: each is a process of its own (a cluster of your own,
+# --scheduler, for more).
+MAX_WORKERS = 64  # [-]
 # Sweeps of at most this many rows run in the caller's process unless told otherwise: starting
 # a local cluster (about 1.5 s here) costs more than they take.
 IN_PROCESS_ROWS = 4  # [-]
@@ -254,7 +257,9 @@ def _dask_client(workers: Optional[int], scheduler: Optional[str]):
         with Client(scheduler, timeout="10s") as client:
             yield client
         return
-    n = workers or os.cpu_count() or 1
+    n = workers or len(os.sched_getaffinity(0)) or 1
+    if n > MAX_WORKERS:
+        raise GridError("workers", f"{n}; at most {MAX_WORKERS} local workers")
     # Processes, one thread each: MuJoCo's steps hold the GIL between C calls, so threads of
     # one process would take turns. No dashboard: nobody is asked to open it.
     with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,

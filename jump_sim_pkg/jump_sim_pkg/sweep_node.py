@@ -7,11 +7,14 @@ import dataclasses
 import threading
 import time
 
+import rclpy
+
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
+from rclpy.task import Future
 
 from jump_design_pkg import model
 from jump_design_pkg.convert import constants_from_msg, design_msg_from_report
@@ -28,7 +31,7 @@ from jump_sim_pkg.jump import Landing
 
 # Most rows one goal may ask for: its result carries every row (about 1.5 kB each as a
 # JumpResult with its Design and a JumpVerdict), so 10 000 rows are a 15 MB message. Larger
-# design spaces: several goals, or `jumpctl sweep`, which writes rows as they come.
+# design spaces: several goals, or `jumpctl sweep`, which holds no message of them.
 MAX_GOAL_ROWS = 10_000  # [-]
 RESULT_KEPT_FOR = 60.0  # [s] a finished goal's result waits for its client this long
 
@@ -50,13 +53,15 @@ class SweepNode(Node):
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RESULT_QOS)
         self._one_at_a_time = threading.Lock()
         self._goal_count = 0
-        # Goals run in a group of their own on a MultiThreadedExecutor: the execute callback
-        # blocks for the whole sweep while cancel requests and new goals are still served.
+        # A goal's execute callback is a coroutine that awaits its sweep, which runs on a
+        # thread of its own (one sweep at a time, the others wait for the lock there): no
+        # executor thread is held, so cancel requests and new goals are served meanwhile.
         self._action = ActionServer(self, SimulateSweep, SWEEP_ACTION, self._execute,
                                     goal_callback=lambda _: GoalResponse.ACCEPT,
                                     cancel_callback=lambda _: CancelResponse.ACCEPT,
                                     callback_group=MutuallyExclusiveCallbackGroup(),
                                     result_timeout=RESULT_KEPT_FOR)
+        self._sweep_over = self.create_guard_condition(lambda: None)  # wakes the executor
         self.get_logger().info(f"serving {SWEEP_ACTION}; every row on {DESIGN_TOPIC} and "
                                f"{RESULT_TOPIC}")
 
@@ -83,14 +88,31 @@ class SweepNode(Node):
             id_prefix=id_prefix)
         settings.check()
         workers = goal.workers or self.get_parameter("workers").value or None
+        if workers is not None and workers > sweep.MAX_WORKERS:
+            raise sweep.GridError("workers", f"{workers}; at most {sweep.MAX_WORKERS} local "
+                                  "workers (for more, a cluster of your own: scheduler)")
         scheduler = goal.scheduler or self.get_parameter("scheduler").value or None
         if workers is None and scheduler is None and len(points) <= sweep.IN_PROCESS_ROWS:
             workers = 1
         return points, settings, workers, scheduler
 
-    def _execute(self, goal_handle) -> SimulateSweep.Result:
-        with self._one_at_a_time:
-            return self._sweep(goal_handle)
+    async def _execute(self, goal_handle) -> SimulateSweep.Result:
+        done = Future()
+
+        def run() -> None:
+            try:
+                with self._one_at_a_time:
+                    done.set_result(self._sweep(goal_handle))
+            except Exception as bug:  # noqa: BLE001 - not a fault of the sweep: goal aborts
+                self.get_logger().error(f"sweep failed: {bug!r}")
+                done.set_exception(bug)
+            self._sweep_over.trigger()
+
+        threading.Thread(target=run, name="sweep", daemon=True).start()
+        result, status = await done
+        {"succeed": goal_handle.succeed, "abort": goal_handle.abort,
+         "canceled": goal_handle.canceled}[status]()
+        return result
 
     def _sweep(self, goal_handle) -> SimulateSweep.Result:
         self._goal_count += 1
@@ -100,12 +122,13 @@ class SweepNode(Node):
         try:
             points, settings, workers, scheduler = self.plan(goal_handle.request, prefix)
         except sweep.GridError as error:
-            goal_handle.abort()
             self.get_logger().warning(f"sweep refused: {error}")
-            return SimulateSweep.Result(success=False, message=str(error))
+            return SimulateSweep.Result(success=False, message=str(error)), "abort"
         feedback = SimulateSweep.Feedback(rows_total=len(points))
 
         def on_row(row: dict) -> None:
+            if not rclpy.ok(context=self.context):  # shutting down: the sweep stops next
+                return
             design = design_msg_from_report(row["design"])
             result = result_msg_from_report(row["sim"], design,
                                             int(settings.config.landing))
@@ -125,11 +148,12 @@ class SweepNode(Node):
         try:
             rows = sweep.run_sweep(points, settings, workers=workers, scheduler=scheduler,
                                    on_row=on_row,
-                                   should_stop=lambda: goal_handle.is_cancel_requested)
-        except (OSError, TimeoutError) as error:  # the scheduler named cannot be reached
-            goal_handle.abort()
+                                   should_stop=lambda: (goal_handle.is_cancel_requested
+                                                        or not rclpy.ok(context=self.context)))
+        except (OSError, TimeoutError, ValueError) as error:  # a scheduler it cannot reach
             return SimulateSweep.Result(success=False, rows_total=len(points),
-                                        message=f"scheduler: {type(error).__name__}: {error}")
+                                        message=f"scheduler: {type(error).__name__}: {error}"
+                                        ), "abort"
         done = [row for row in rows if row is not None]
         result = SimulateSweep.Result(rows_total=len(points), rows_done=len(done),
                                       rows_passed=sum(bool(r["verdict"]["passed"]) for r in done))
@@ -141,12 +165,10 @@ class SweepNode(Node):
         result.message = (f"{result.rows_done} of {result.rows_total} rows done, "
                           f"{result.rows_passed} passed")
         if goal_handle.is_cancel_requested and len(done) < len(points):
-            goal_handle.canceled()
             result.message = "cancelled: " + result.message
-        else:
-            goal_handle.succeed()
-            result.success = True
-        return result
+            return result, "canceled"
+        result.success = True
+        return result, "succeed"
 
 
 def main(args=None) -> None:

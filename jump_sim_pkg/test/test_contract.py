@@ -7,7 +7,7 @@ import sys
 import pytest
 from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
 
-from jump_sim_pkg.jumpctl import LANDING_CHOICES
+from jump_design_pkg.wire import LANDING_MODES
 from jump_sim_pkg.outcome import Landing, Phase, Status
 from jump_sim_pkg.report import LANDING_NAMES
 
@@ -29,7 +29,7 @@ def test_each_core_enum_is_its_message_constants(enum_class, message_class, pref
 
 
 def test_the_command_line_offers_every_landing_mode_and_no_other():
-    assert sorted(LANDING_CHOICES) == sorted(LANDING_NAMES)
+    assert sorted(LANDING_MODES) == sorted(LANDING_NAMES)
 
 
 def test_the_monitor_and_the_clients_do_not_load_mujoco():
