@@ -718,8 +718,13 @@ class _Runner:
         v = float(sim.qvel[sim._stroke_v])
         # semi-implicit Euler at the stroke's relative acceleration: after a step h the stroke
         # has moved h (v + h accel)
-        h = ((math.sqrt(v * v + 4.0 * accel * gap) - v) / (2.0 * accel)
-             if gap > 0.0 and accel > 0.0 else 0.0)
+        self.step_within((math.sqrt(v * v + 4.0 * accel * gap) - v) / (2.0 * accel)
+                         if gap > 0.0 and accel > 0.0 else 0.0)
+
+    def step_within(self, h: float) -> None:
+        """One fine step, or one of h [scaled] where 0 < h < dt: an event that would fall
+        inside the step then falls on its end."""
+        sim = self.sim
         if 0.0 < h < sim.dt:
             sim.model.opt.timestep = h
             self.step()
@@ -735,13 +740,7 @@ class _Runner:
         # semi-implicit Euler, g = 1: after a step h the foot is at z + h (v - h). Aim just
         # below the ground, so the next step surely starts with the contact in place.
         z += TOUCHDOWN_DEPTH
-        h = 0.5 * (v + math.sqrt(v * v + 4.0 * z)) if z > 0.0 else 0.0
-        if 0.0 < h < sim.dt:
-            sim.model.opt.timestep = h
-            self.step()
-            sim.model.opt.timestep = sim.dt
-        else:
-            self.step()
+        self.step_within(0.5 * (v + math.sqrt(v * v + 4.0 * z)) if z > 0.0 else 0.0)
 
     def land(self) -> None:
         """From the apex down to touchdown, then braking (or locked) until at rest."""

@@ -161,7 +161,10 @@ def run_point(point: DesignPoint, settings: SweepSettings, index: int = 0) -> di
     except model.DesignError as error:
         design = _unliftable(point, settings) if settings.simulate_unliftable else None
         if design is None:
-            return _refused_row(index, point, design_id, str(error), time.perf_counter() - start)
+            return _unsimulated_row(index, point, design_id, int(Status.REJECTED),
+                                    f"design refused: {error}",
+                                    f"the design was refused: {error}",
+                                    wall_time=time.perf_counter() - start)
         objective = 0
     report = quantities.design_report(design, objective, design_id)
     config = dataclasses.replace(settings.config, force_scale=point.force_scale)
@@ -188,22 +191,15 @@ def _unliftable(point: DesignPoint, settings: SweepSettings) -> Optional[model.D
     return design if finite and float(design.rho_act) > 0.0 and design.J_hat <= 0.0 else None
 
 
-def _error_row(index: int, point: DesignPoint, design_id: str, error: BaseException) -> dict:
-    """A row whose batch Dask could not run (it gave up after workers died running it)."""
-    reason = f"not simulated: the sweep's task failed: {type(error).__name__}: {error}"
+def _unsimulated_row(index: int, point: DesignPoint, design_id: str, status: int,
+                     message: str, reason: str, missing: bool = False,
+                     wall_time: float = 0.0) -> dict:
+    """A row with no jump: a design refused (STATUS_REJECTED), or a batch Dask could not run
+    (ERROR_STATUS: it gave up after workers died running it)."""
     return {"index": index, "point": dataclasses.asdict(point), "design": {"design_id": design_id},
-            "sim": {"status": ERROR_STATUS, "message": reason, "steps": 0, "flight_steps": 0,
-                    "wall_time": 0.0},
-            "verdict": {"passed": False, "missing": True, "reason": f"FAIL: {reason}"}}
-
-
-def _refused_row(index: int, point: DesignPoint, design_id: str, reason: str,
-                 wall_time: float) -> dict:
-    return {"index": index, "point": dataclasses.asdict(point), "design": {"design_id": design_id},
-            "sim": {"status": int(Status.REJECTED), "message": f"design refused: {reason}",
-                    "steps": 0, "flight_steps": 0, "wall_time": wall_time},
-            "verdict": {"passed": False, "missing": False,
-                        "reason": f"FAIL: the design was refused: {reason}"}}
+            "sim": {"status": status, "message": message, "steps": 0, "flight_steps": 0,
+                    "wall_time": wall_time},
+            "verdict": {"passed": False, "missing": missing, "reason": f"FAIL: {reason}"}}
 
 
 def run_batch(points: Sequence[DesignPoint], first_index: int,
@@ -285,7 +281,9 @@ def _run_on_dask(client, points: Sequence[DesignPoint], settings: SweepSettings,
                 batch = future.result()
             except Exception as error:  # noqa: BLE001 - a lost task is rows with a reason
                 start = first[future.key]
-                batch = [_error_row(start + i, point, f"{settings.id_prefix}{start + i}", error)
+                reason = f"not simulated: the sweep's task failed: {type(error).__name__}: {error}"
+                batch = [_unsimulated_row(start + i, point, f"{settings.id_prefix}{start + i}",
+                                          ERROR_STATUS, reason, reason, missing=True)
                          for i, point in enumerate(points[start:start + size])]
             for row in batch:
                 if rows[row["index"]] is None:  # each row once, whoever ran its batch
