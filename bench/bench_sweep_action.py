@@ -26,6 +26,8 @@ from jump_sim_pkg.stack import Stack
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--no-monitor", action="store_true",
+                        help="no monitor judging the rows the sweep node publishes")
     args = parser.parse_args()
     # A grid (the action takes value lists): leg lengths x jump rates x mass rates.
     legs = sweep.grid_values("0.01:2:10:log")
@@ -37,7 +39,8 @@ def main() -> None:
     goal.settings.landing_mode = SimSettings.LANDING_NONE
     settings = sweep.SweepSettings(config=NO_LANDING)
     ratios = []
-    with Stack(nodes=("sweep_node", "monitor_node")), StackClient("bench_sweep_action") as client:
+    nodes = ("sweep_node",) if args.no_monitor else ("sweep_node", "monitor_node")
+    with Stack(nodes=nodes), StackClient("bench_sweep_action") as client:
         for _ in range(args.repeats):
             start = time.perf_counter()
             rows = sweep.run_sweep(points, settings, workers=1)
@@ -49,7 +52,8 @@ def main() -> None:
             ratios.append(action / library)
             print(f"{len(rows)} designs: library {library:.2f} s, action {action:.2f} s, "
                   f"ratio {action / library:.3f}", flush=True)
-    print(f"/jump/sweep action / library sweep, {len(points)} designs, in-process both: "
+    print(f"/jump/sweep action / library sweep, {len(points)} designs, in-process both, "
+          f"{'no monitor' if args.no_monitor else 'a monitor judging every row'}: "
           f"median {statistics.median(ratios):.3f}")
 
 
