@@ -81,8 +81,11 @@ def test_a_second_stack_in_the_same_domain_is_refused_naming_the_running_one(sta
                                                                             stack_client):
     start_stack(nodes=("design_node",))
     assert stack_client.wait_for_service(READY)
+    # a longer look than the default 4 s: a new process here now and then discovers a running
+    # node only after 2-3 s, and this test is about the refusal, not the look's length
     second = subprocess.Popen([str(ROOT / "jumpctl"), "up"], stdout=subprocess.PIPE,
-                              stderr=subprocess.PIPE, text=True, start_new_session=True)
+                              stderr=subprocess.PIPE, text=True, start_new_session=True,
+                              env=dict(os.environ, JUMP_STACK_PROBE="15"))
     try:
         stdout, stderr = second.communicate(timeout=60)
     finally:

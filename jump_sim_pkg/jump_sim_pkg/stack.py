@@ -140,11 +140,19 @@ def parse_params(items: list[str]) -> dict[str, dict]:
 
 # How long a starting stack looks for one already running in its ROS domain [s]: a new
 # process here discovers a running node after 0.15 s, or, when Fast DDS's first announcements
-# are missed, after 1.8-2.9 s (12 tries); a stack seen only later is not caught.
+# are missed, after 1.8-2.9 s (12 tries); a stack seen only later is not caught. The
+# environment variable JUMP_STACK_PROBE (seconds) sets it.
 DISCOVERY_PROBE = 4.0  # [s]
 
 
-def running_stack_nodes(timeout_sec: float = DISCOVERY_PROBE) -> list[str]:
+def _probe_seconds() -> float:
+    try:
+        return max(0.0, float(os.environ.get("JUMP_STACK_PROBE", DISCOVERY_PROBE)))
+    except ValueError:
+        return DISCOVERY_PROBE
+
+
+def running_stack_nodes(timeout_sec: Optional[float] = None) -> list[str]:
     """The stack's nodes that this ROS domain already has: by name in the graph, or by the
     service or action each serves (endpoints can be discovered before node names are)."""
     from jump_design_pkg.client import RosClient
@@ -153,7 +161,7 @@ def running_stack_nodes(timeout_sec: float = DISCOVERY_PROBE) -> list[str]:
                  f"{SIMULATE_ACTION}/_action/send_goal": "sim_node",
                  f"{SWEEP_ACTION}/_action/send_goal": "sweep_node"}
     with RosClient("jump_stack_probe", background=False, handle_signals=False) as probe:
-        deadline = time.monotonic() + timeout_sec
+        deadline = time.monotonic() + (_probe_seconds() if timeout_sec is None else timeout_sec)
         while True:
             seen = set(probe.nodes_seen(NODES))
             seen |= {node for name, node in served_by.items()
