@@ -108,20 +108,29 @@ class StackClient(DesignClient):
         if not handle.accepted:
             self.last_failure = "the sim node refused the goal"
             return None
+        def run_gone() -> str:
+            verdict = self._verdicts.get(design.design_id)
+            return f"the run is gone: {verdict.reason}" if verdict and verdict.missing else ""
+
+        return self._await_result(handle, self._action, "the sim node", timeout_sec, run_gone)
+
+    def _await_result(self, handle, action: ActionClient, server: str, timeout_sec: float,
+                      gone=lambda: ""):
+        """The result of an accepted goal, or None (last_failure says why) when gone() names a
+        reason, the action server has left the graph for SERVER_GONE_AFTER, or timeout_sec
+        passed; the goal is then cancelled."""
         result_future = handle.get_result_async()
         deadline, gone_since = time.monotonic() + timeout_sec, None
         while not self.wait(result_future, WATCH_PERIOD):
             now = time.monotonic()
-            verdict = self._verdicts.get(design.design_id)
-            if verdict is not None and verdict.missing:
-                self.last_failure = f"the run is gone: {verdict.reason}"
-            elif not self._action.server_is_ready():
-                gone_since = now if gone_since is None else gone_since
-                if now - gone_since >= SERVER_GONE_AFTER:
-                    self.last_failure = (f"the sim node's action server left the ROS graph "
-                                         f"{SERVER_GONE_AFTER:g} s ago")
-            else:
+            self.last_failure = gone()
+            if action.server_is_ready():
                 gone_since = None
+            else:
+                gone_since = now if gone_since is None else gone_since
+                if not self.last_failure and now - gone_since >= SERVER_GONE_AFTER:
+                    self.last_failure = (f"{server}'s action server left the ROS graph "
+                                         f"{SERVER_GONE_AFTER:g} s ago")
             if not self.last_failure and now >= deadline:
                 self.last_failure = f"no result within {timeout_sec:g} s"
             if self.last_failure:
@@ -133,7 +142,8 @@ class StackClient(DesignClient):
               timeout_sec: float = 3600.0) -> Optional[SimulateSweep.Result]:
         """Send a SimulateSweep goal and wait for its result; on_feedback(feedback) gets each
         row's progress. None when no sweep node accepted it, no result came in time, or the
-        sweep node has left the graph for SERVER_GONE_AFTER."""
+        sweep node has left the graph for SERVER_GONE_AFTER (last_failure says which)."""
+        self.last_failure = ""
         if self._sweep is None:
             self._sweep = _SerialActionClient(self.node, SimulateSweep, SWEEP_ACTION)
             if not poll_until(self._sweep.server_is_ready, 10.0, self.context):
@@ -143,19 +153,8 @@ class StackClient(DesignClient):
         if not self.wait(goal_future, 10.0) or not goal_future.result().accepted:
             return None
         self.last_sweep_goal = goal_future.result()
-        result_future = self.last_sweep_goal.get_result_async()
-        deadline, gone_since = time.monotonic() + timeout_sec, None
-        while not self.wait(result_future, WATCH_PERIOD):
-            now = time.monotonic()
-            if self._sweep.server_is_ready():
-                gone_since = None
-            else:
-                gone_since = now if gone_since is None else gone_since
-            if now >= deadline or (gone_since is not None
-                                   and now - gone_since >= SERVER_GONE_AFTER):
-                self.last_sweep_goal.cancel_goal_async()
-                return None
-        return result_future.result().result
+        return self._await_result(self.last_sweep_goal, self._sweep, "the sweep node",
+                                  timeout_sec)
 
     def verdict(self, design_id: str, timeout_sec: float = 10.0) -> Optional[JumpVerdict]:
         """The monitor's verdict on a design id, waiting up to timeout_sec for it."""
