@@ -65,6 +65,10 @@ def test_a_sweep_row_is_the_object_jumpctl_jump_prints_for_that_design(start_sta
     assert jumped.returncode == 0 and swept.returncode == 0, (jumped.stderr, swept.stderr)
     one, row = json.loads(jumped.stdout), json.loads(swept.stdout)
     assert set(one) == set(row)
+    # The monitor notes when the design node's design reached it only echoed in the result (a
+    # discovery race of the design topic); the figures it judged are the same either way.
+    note = " (design not heard on the design topic; judged against the echoed design)"
+    one["verdict"]["reason"] = one["verdict"]["reason"].removesuffix(note)
     for part in ("design", "sim", "verdict"):
         ignore = {"design_id", "wall_time"}
         assert {k: v for k, v in row[part].items() if k not in ignore} == {
