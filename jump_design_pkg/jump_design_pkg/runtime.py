@@ -5,6 +5,8 @@ from __future__ import annotations
 import os
 import signal
 import sys
+import threading
+import time
 from typing import Callable, Optional
 
 import rclpy
@@ -21,8 +23,13 @@ except ImportError:  # pragma: no cover - other rclpy layouts
 # Set by jump_sim_pkg.stack.Stack for the nodes it starts: the launcher's pid. Such a node asks
 # the kernel for SIGTERM when its parent dies (PR_SET_PDEATHSIG), so a launcher killed with
 # SIGKILL leaves no orphans; if the parent is already gone, the node does not start.
+# That SIGTERM alone is not enough: under load a node can stay blocked in rcl_wait with
+# rclpy's signal thread never woken. So a watchdog thread also looks at the parent
+# and, once it is gone, asks again with a SIGTERM of its own and then ends the process for good.
 PARENT_PID_ENV = "JUMP_STACK_PARENT_PID"
 _PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+ORPHAN_POLL_PERIOD = 0.25  # [s] how often the watchdog looks at the parent
+ORPHAN_GRACE = 3.0  # [s] from the parent gone to a hard exit, for the clean shutdown to finish
 
 
 def _die_with_launcher() -> None:
@@ -34,6 +41,16 @@ def _die_with_launcher() -> None:
     libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
     if str(os.getppid()) != parent:  # the launcher died before the request took hold
         sys.exit(1)
+    threading.Thread(target=_orphan_watchdog, args=(int(parent),), daemon=True,
+                     name="orphan-watchdog").start()
+
+
+def _orphan_watchdog(parent: int) -> None:
+    while os.getppid() == parent:
+        time.sleep(ORPHAN_POLL_PERIOD)
+    os.kill(os.getpid(), signal.SIGTERM)
+    time.sleep(ORPHAN_GRACE)
+    os._exit(1)
 
 
 def run_node(make_node: Callable[[], Node], args=None,
