@@ -184,3 +184,33 @@ def test_a_slow_healthy_run_is_not_reported_missing(start_stack, stack_client):
     assert verdict is not None and verdict.passed, verdict
     ours = [v for v in verdicts if v.design_id == design.design_id]
     assert ours and not any(v.missing for v in ours), [v.reason for v in ours]
+
+
+def test_64_goals_at_once_through_one_client_are_all_answered_and_judged(start_stack,
+                                                                          stack_client):
+    import copy
+    from concurrent.futures import ThreadPoolExecutor
+    from jump_msgs_defs.msg import SimSettings
+    from jump_msgs_defs.srv import ComputeDesign
+
+    start_stack()
+    assert stack_client.stack_ready(READY)
+    design = stack_client.design(ComputeDesign.Request(jump_rate=0.92, leg_length=0.1,
+                                                       mass_rate=1.9)).design
+    settings = SimSettings(landing_mode=SimSettings.LANDING_NONE)
+
+    def jump(i: int):
+        mine = copy.deepcopy(design)
+        mine.design_id = f"{design.design_id}-{i}"
+        result = stack_client.simulate(mine, settings, timeout_sec=120.0)
+        return mine.design_id, result
+
+    with ThreadPoolExecutor(64) as pool:
+        answers = list(pool.map(jump, range(64)))
+    lost = [design_id for design_id, result in answers if result is None]
+    assert not lost, (len(lost), stack_client.last_failure)
+    assert all(result.success for _, result in answers)
+    verdicts = [stack_client.verdict(design_id, timeout_sec=10.0) for design_id, _ in answers]
+    assert all(v is not None and v.passed for v in verdicts), [
+        (design_id, v and v.reason) for (design_id, _), v in zip(answers, verdicts)
+        if v is None or not v.passed]

@@ -30,5 +30,12 @@ PHASE_EVENTS = _reliable(50, DurabilityPolicy.TRANSIENT_LOCAL)
 # only after the verdict went out, or that asks later, still receives it.
 KEPT_VERDICTS = _reliable(100, DurabilityPolicy.TRANSIENT_LOCAL)
 
+# The goal, result and cancel services of the stack's actions. rclpy's default for services
+# keeps 10 requests: 32 goals sent at once through one client lost 22 (never taken by the
+# server, or their answers dropped at the client). Each side keeps this many instead, the
+# bound on the requests of one kind that may be in flight at once.
+MAX_REQUESTS_IN_FLIGHT = 1000
+ACTION_REQUESTS = _reliable(MAX_REQUESTS_IN_FLIGHT, DurabilityPolicy.VOLATILE)
+
 # High-rate state streams (JumpState, JointState): the newest sample is what counts.
 SENSOR_STATE = qos_profile_sensor_data

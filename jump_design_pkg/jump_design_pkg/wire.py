@@ -1,13 +1,17 @@
 """The stack's wire contract: every topic, service and action name beside its QoS, in one
 place that nodes and clients import (a node never imports another node for a name)."""
 
-from jump_design_pkg.qos import (KEPT_RESULTS, KEPT_VERDICTS, LATCHED_DESIGN, PHASE_EVENTS,
+from jump_design_pkg.qos import (ACTION_REQUESTS, KEPT_RESULTS, KEPT_VERDICTS, LATCHED_DESIGN, PHASE_EVENTS,
                                  RELIABLE_EVENTS, SENSOR_STATE)
 
-# Services and actions (their QoS is rclpy's default for services and actions).
+# The service (rclpy's default QoS for services) and the actions.
 DESIGN_SERVICE = "/jump/compute_design"  # jump_msgs_defs/srv/ComputeDesign
 SIMULATE_ACTION = "/jump/simulate"  # jump_msgs_defs/action/SimulateJump
 SWEEP_ACTION = "/jump/sweep"  # jump_msgs_defs/action/SimulateSweep
+# The QoS of every action's goal, result and cancel services, for servers and clients alike:
+# ActionServer(..., **ACTION_QOS), ActionClient(..., **ACTION_QOS).
+ACTION_QOS = {f"{kind}_service_qos_profile": ACTION_REQUESTS
+              for kind in ("goal", "result", "cancel")}
 
 # Topics, each with the QoS its publishers use and its subscribers must match.
 DESIGN_TOPIC, DESIGN_QOS = "/jump/design", LATCHED_DESIGN  # msg/Design

@@ -9,7 +9,7 @@ from typing import Optional
 from rclpy.action import ActionClient
 
 from jump_design_pkg.client import DesignClient, poll_until
-from jump_design_pkg.wire import (RESULT_TOPIC, SIMULATE_ACTION, SWEEP_ACTION, VERDICT_QOS,
+from jump_design_pkg.wire import (ACTION_QOS, RESULT_TOPIC, SIMULATE_ACTION, SWEEP_ACTION, VERDICT_QOS,
                                   VERDICT_TOPIC)
 from jump_msgs_defs.action import SimulateJump, SimulateSweep
 from jump_msgs_defs.msg import Design as DesignMsg
@@ -59,7 +59,8 @@ class StackClient(DesignClient):
 
     def __init__(self, name: str = "jump_client") -> None:
         super().__init__(name, background=True)  # verdicts arrive while nobody waits
-        self._action = _SerialActionClient(self.node, SimulateJump, SIMULATE_ACTION)
+        self._action = _SerialActionClient(self.node, SimulateJump, SIMULATE_ACTION,
+                                           **ACTION_QOS)
         self._verdicts: dict[str, JumpVerdict] = {}
         self._verdict_arrived = threading.Condition()
         self._verdict_sub = self.node.create_subscription(JumpVerdict, VERDICT_TOPIC,
@@ -106,7 +107,8 @@ class StackClient(DesignClient):
             return None
         handle = goal_future.result()
         if not handle.accepted:
-            self.last_failure = "the sim node refused the goal"
+            self.last_failure = ("the sim node refused the goal (it refuses new goals while "
+                                 "its queue is full)")
             return None
         def run_gone() -> str:
             verdict = self._verdicts.get(design.design_id)
@@ -145,7 +147,8 @@ class StackClient(DesignClient):
         sweep node has left the graph for SERVER_GONE_AFTER (last_failure says which)."""
         self.last_failure = ""
         if self._sweep is None:
-            self._sweep = _SerialActionClient(self.node, SimulateSweep, SWEEP_ACTION)
+            self._sweep = _SerialActionClient(self.node, SimulateSweep, SWEEP_ACTION,
+                                              **ACTION_QOS)
             if not poll_until(self._sweep.server_is_ready, 10.0, self.context):
                 return None
         callback = (lambda msg: on_feedback(msg.feedback)) if on_feedback else None

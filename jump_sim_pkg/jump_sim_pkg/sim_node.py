@@ -21,7 +21,7 @@ from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from jump_design_pkg.wire import (CLOCK_QOS, CLOCK_TOPIC, DESIGN_QOS, DESIGN_TOPIC,
+from jump_design_pkg.wire import (ACTION_QOS, CLOCK_QOS, CLOCK_TOPIC, DESIGN_QOS, DESIGN_TOPIC,
                                   JOINT_STATES_QOS, JOINT_STATES_TOPIC, PHASE_QOS, PHASE_TOPIC,
                                   RESULT_QOS, RESULT_TOPIC, SIMULATE_ACTION, STATE_QOS,
                                   STATE_TOPIC, SWEEP_ID_PREFIX)
@@ -44,6 +44,9 @@ JOINT_NAMES = ("leg_z", "stroke")  # the MuJoCo joints, in /joint_states order
 # client after them; kept 10 s, 9.9 ms; kept 5 s, 6.9 ms throughout). Clients ask for the
 # result as soon as the goal is accepted; every result is also kept on RESULT_TOPIC.
 RESULT_KEPT_FOR = 5.0  # [s]
+# Runs waiting for the one MuJoCo worker beyond which a new goal is refused (the client says
+# so), rather than queued without bound: at about 40 ms a run, some 20 s of work.
+MAX_QUEUED_RUNS = 500  # [runs]
 # State samples held and published together when a run is not paced (real_time_factor 0),
 # see _StatePublisher: 16 ms of sim time at 1 kHz, under 1 ms of wall time. Paced, each
 # sample goes out at once.
@@ -231,9 +234,9 @@ class SimNode(Node):
         self._worker = threading.Thread(target=self._work, name="mujoco_runs", daemon=True)
         self._worker.start()
         self._action = ActionServer(self, SimulateJump, SIMULATE_ACTION, self._execute,
-                                    goal_callback=lambda _: GoalResponse.ACCEPT,
+                                    goal_callback=self._on_goal,
                                     cancel_callback=lambda _: CancelResponse.ACCEPT,
-                                    result_timeout=RESULT_KEPT_FOR)
+                                    result_timeout=RESULT_KEPT_FOR, **ACTION_QOS)
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, DESIGN_QOS)
         self.get_logger().info(f"serving {SIMULATE_ACTION}; publishing {STATE_TOPIC}, {PHASE_TOPIC}, "
                                f"{RESULT_TOPIC}, /joint_states, /clock")
@@ -330,6 +333,12 @@ class SimNode(Node):
             f"(predicted {design.predicted_h_max:.6g} m), {outcome.steps} steps of "
             f"{outcome.timestep:.3g} s in {outcome.wall_time:.3f} s wall; {outcome.message}")
         return result
+
+    def _on_goal(self, _goal) -> GoalResponse:
+        if self._runs.qsize() >= MAX_QUEUED_RUNS:
+            self.get_logger().warning(f"goal refused: {MAX_QUEUED_RUNS} runs already queued")
+            return GoalResponse.REJECT
+        return GoalResponse.ACCEPT
 
     async def _execute(self, goal_handle) -> SimulateJump.Result:
         def feedback(state: JumpState) -> None:

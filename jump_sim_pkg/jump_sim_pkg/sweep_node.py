@@ -19,7 +19,7 @@ from rclpy.task import Future
 from jump_design_pkg import model
 from jump_design_pkg.convert import constants_from_msg, design_msg_from_report
 from jump_design_pkg.runtime import run_node
-from jump_design_pkg.wire import (DESIGN_QOS, DESIGN_TOPIC, RESULT_QOS, RESULT_TOPIC,
+from jump_design_pkg.wire import (ACTION_QOS, DESIGN_QOS, DESIGN_TOPIC, RESULT_QOS, RESULT_TOPIC,
                                   SWEEP_ACTION, SWEEP_ID_PREFIX)
 from jump_msgs_defs.action import SimulateSweep
 from jump_msgs_defs.msg import Design as DesignMsg
@@ -60,7 +60,7 @@ class SweepNode(Node):
                                     goal_callback=lambda _: GoalResponse.ACCEPT,
                                     cancel_callback=lambda _: CancelResponse.ACCEPT,
                                     callback_group=MutuallyExclusiveCallbackGroup(),
-                                    result_timeout=RESULT_KEPT_FOR)
+                                    result_timeout=RESULT_KEPT_FOR, **ACTION_QOS)
         self._sweep_over = self.create_guard_condition(lambda: None)  # wakes the executor
         self.get_logger().info(f"serving {SWEEP_ACTION}; every row on {DESIGN_TOPIC} and "
                                f"{RESULT_TOPIC}")
