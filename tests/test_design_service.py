@@ -134,6 +134,23 @@ def test_jumpctl_design_json_and_refusal(start_stack):
     assert "N/m^2" in table.stdout and "6.9e+10" in table.stdout
 
 
+def test_an_overloaded_leg_is_flagged_and_strict_sizing_holds_it(design_client):
+    paper = design_client.design(request(jump_rate=3.0, leg_length=0.01, mass_rate=0.2))
+    assert paper.success, paper.message
+    assert list(paper.design.limits_broken) == ["stroke"]
+    assert paper.design.sizing == ComputeDesign.Request.SIZING_PAPER
+    assert "WARNING: the leg buckles: stroke load F + m_l g = 5.7 P_buc" in paper.message
+    strict = design_client.design(request(jump_rate=3.0, leg_length=0.01, mass_rate=0.2,
+                                          sizing=ComputeDesign.Request.SIZING_STRICT))
+    assert strict.success and "WARNING" not in strict.message, strict.message
+    d = strict.design
+    assert list(d.limits_broken) == [] and d.sizing == ComputeDesign.Request.SIZING_STRICT
+    assert abs(d.stroke_load_margin - 1.0) < 1e-9 and d.leg_diameter > paper.design.leg_diameter
+    assert_allclose(d.jump_rate, 3.0, rtol=1e-12)
+    unknown = design_client.design(request(jump_rate=3.0, leg_length=0.01, sizing=7))
+    assert not unknown.success and "sizing" in unknown.message
+
+
 def test_parameters_are_validated_when_set_at_run_time(design_client):
     from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
     from rcl_interfaces.srv import SetParameters

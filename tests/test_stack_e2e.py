@@ -332,6 +332,37 @@ def test_jumpctl_jump_exit_codes_json_and_render(start_stack, stack_client, tmp_
     assert refused.returncode == 2 and "leg_length" in refused.stderr
 
 
+def test_a_leg_that_buckles_in_the_push_leads_the_verdict_and_fails_strict(start_stack,
+                                                                           stack_client):
+    start_stack()
+    assert stack_client.stack_ready(READY)
+    diagnostics = []
+    stack_client.node.create_subscription(DiagnosticArray, "/diagnostics",
+                                          lambda msg: diagnostics.extend(msg.status),
+                                          RELIABLE_EVENTS)
+    overloaded = ("jump", "--jump-rate", "3", "--leg-length", "0.01", "--mass-rate", "0.2",
+                  "--landing", "none")
+    lenient = run_jumpctl(*overloaded, "--json")
+    assert lenient.returncode == 0, lenient.stderr  # the physics agreed with the prediction
+    report = json.loads(lenient.stdout)
+    assert report["verdict"]["passed"] and not report["verdict"]["leg_load_ok"]
+    assert report["verdict"]["reason"].startswith("LEG FAILS during the push"), report
+    assert report["design"]["limits_broken"] == ["stroke"]
+    strict = run_jumpctl(*overloaded, "--strict")
+    assert strict.returncode == 1, strict.stdout
+    assert "verdict: LEG FAILS during the push" in strict.stdout
+    # sized for the push, with a margin for the push's dynamic peak over F + m_l g
+    sized = run_jumpctl(*overloaded, "--strict", "--sizing", "strict", "--set", "k_saf=1.05",
+                        "--json")
+    assert sized.returncode == 0, sized.stdout
+    assert json.loads(sized.stdout)["verdict"]["leg_load_ok"] is True
+    deadline = time.monotonic() + 5.0
+    ours = report["design"]["design_id"]
+    while time.monotonic() < deadline and not any(s.hardware_id == ours for s in diagnostics):
+        time.sleep(0.05)
+    assert [s.level for s in diagnostics if s.hardware_id == ours] == [DiagnosticStatus.ERROR]
+
+
 def test_monitor_ignores_phase_events_that_arrive_after_the_result(start_stack, stack_client):
     start_stack(nodes=("monitor_node",), params={"monitor_node": {"result_timeout": 0.5}})
     node = stack_client.node

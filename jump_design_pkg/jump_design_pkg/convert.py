@@ -37,6 +37,8 @@ def fill_design_msg(msg: DesignMsg, design: model.Design, objective: int,
         setattr(msg.constants, field, float(getattr(design.constants, field)))
     for field, attr in DESIGN_FIELDS.items():
         setattr(msg, field, float(getattr(design, attr)))
+    msg.sizing = model.SIZINGS.index(design.sizing)
+    msg.limits_broken = model.limits_broken(design)
     return msg
 
 
@@ -50,6 +52,8 @@ def design_msg_from_report(report: dict) -> DesignMsg:
         setattr(msg, q.field, float(report.get(q.key, 0.0)))
     for q in quantities.CONSTANTS:
         setattr(msg.constants, q.field, float(report.get(q.key, 0.0)))
+    msg.sizing = model.SIZINGS.index(report.get("sizing", "paper"))
+    msg.limits_broken = list(report.get("limits_broken", []))
     return msg
 
 
@@ -61,4 +65,6 @@ def design_msg_to_dict(msg: DesignMsg) -> dict:
         out[key] = float(getattr(msg, field))
     for field, key in CONSTANT_KEYS.items():
         out[key] = float(getattr(msg.constants, field))
+    out["sizing"] = model.SIZINGS[msg.sizing] if msg.sizing < len(model.SIZINGS) else "unknown"
+    out["limits_broken"] = list(msg.limits_broken)
     return out

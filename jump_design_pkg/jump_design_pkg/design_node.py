@@ -74,10 +74,13 @@ class DesignNode(Node):
                     response: ComputeDesign.Response) -> ComputeDesign.Response:
         try:
             constants = convert.constants_from_msg(request.constants, self.constants())
+            if request.sizing >= len(model.SIZINGS):
+                raise model.DesignError("sizing", f"must be one of 0 (paper), 1 (strict), "
+                                        f"got {request.sizing}")
             design, objective = model.solve_design(
                 leg_length=request.leg_length, jump_rate=request.jump_rate,
                 mass_rate=request.mass_rate, force_mass_rate=request.force_mass_rate,
-                c=constants)
+                c=constants, sizing=model.SIZINGS[request.sizing])
         except model.DesignError as error:
             response.success = False
             response.message = str(error)
@@ -93,10 +96,25 @@ class DesignNode(Node):
         response.success = True
         response.message = (f"designed: l = {msg.leg_length:g} m, J = {msg.jump_rate:.6g}, "
                             f"m_hat = {msg.mass_rate:.6g}, M = {msg.total_mass:.6g} kg, "
-                            f"F = {msg.force:.6g} N, F_hat = {msg.force_mass_rate:.6g}")
+                            f"F = {msg.force:.6g} N, F_hat = {msg.force_mass_rate:.6g}, "
+                            f"{model.SIZINGS[msg.sizing]} sizing"
+                            + limits_warning(design))
         self._unpublished.append(msg)
         self._publish_guard.trigger()
         return response
+
+
+def limits_warning(design: model.Design) -> str:
+    """"" for a leg that holds every load, else a warning naming each load it cannot carry."""
+    broken = model.limits_broken(design)
+    if not broken:
+        return ""
+    loads = {"design": ("design load k_loa m_b g", design.P),
+             "stroke": ("stroke load F + m_l g", design.P_str)}
+    named = "; ".join(f"{loads[name][0]} = {float(loads[name][1] / design.P_buc):.3g} P_buc"
+                      for name in broken)
+    return (f"; WARNING: the leg buckles: {named} (sizing strict sizes the leg for every "
+            "load)")
 
 
 def main(args=None) -> None:

@@ -13,7 +13,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-from typing import Union
+from typing import Callable, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -34,6 +34,7 @@ class Constants:
     e: float = 6.9e11  # Young's modulus as printed in Table II [N/m^2]
     lacc_ratio: float = 1.0  # l_acc / l [-]
     g: float = STANDARD_GRAVITY  # gravitational acceleration [m/s^2]
+    k_saf: float = 1.0  # strict sizing: P_buc >= k_saf times each load the leg carries [-]
 
 
 # Admissible ranges of the constants, inclusive, used by the node's parameter descriptors and by
@@ -46,6 +47,7 @@ CONSTANT_RANGES: dict[str, tuple[float, float]] = {
     "e": (1e3, 1e15),
     "lacc_ratio": (1e-3, 1e2),
     "g": (1e-3, 1e3),
+    "k_saf": (1e-3, 1e6),
 }
 
 CONSTANT_DESCRIPTIONS: dict[str, str] = {
@@ -56,12 +58,23 @@ CONSTANT_DESCRIPTIONS: dict[str, str] = {
     "e": "Young's modulus of the frame [N/m^2] (Table II prints 6.9e11)",
     "lacc_ratio": "acceleration distance over leg length, l_acc/l [-]",
     "g": "gravitational acceleration [m/s^2]",
+    "k_saf": "safety factor of strict sizing: P_buc >= k_saf * each load on the leg [-]",
 }
 
 LEG_LENGTH_RANGE = (1e-6, 1e3)  # [m]
 MASS_RATE_RANGE = (1e-6, 1e6)  # [-], further bounded by k_act
 JUMP_RATE_RANGE = (1e-9, 1e6)  # [-]
 FORCE_MASS_RATE_RANGE = (1e-9, 1e12)  # [-]
+
+# How the leg diameter is chosen (ComputeDesign.srv SIZING_*): `paper`, eq. (13), P_buc =
+# k_loa m_b g; `strict`, the smallest d whose P_buc covers k_saf times the largest of the
+# design load and the stroke load F + m_l g (docs/model.md, "Strict sizing").
+SIZINGS = ("paper", "strict")
+STRICT_TOLERANCE = 1e-12  # relative change of d at which the strict sizing stops [-]
+STRICT_MAX_ITERATIONS = 200  # [-]
+# A load margin (P_buc over the load) below 1 by more than this breaks a limit [-]; rounding
+# of a margin that strict sizing makes exactly k_saf = 1 must not.
+MARGIN_ROUNDING = 1e-9  # [-]
 
 OPTIMUM_TOLERANCE = 1e-9  # bracket width on m_hat at which the optimum search stops [-]
 
@@ -257,31 +270,36 @@ class Design:
     h_max: np.ndarray  # predicted rise of the centre of mass [m]
     P: np.ndarray  # design load k_loa m_b g [N]
     P_buc: np.ndarray  # Euler buckling load of the leg [N]
+    P_str: np.ndarray  # stroke load: the column's load during the push, F + m_l g [N]
+    margin_design: np.ndarray  # P_buc / P [-]
+    margin_stroke: np.ndarray  # P_buc / P_str [-]
     k_leg: np.ndarray  # axial stiffness of the leg column E A / l [N/m]
     t_acc: np.ndarray  # stroke time [s]
     power_peak: np.ndarray  # F v_acc [W]
     energy: np.ndarray  # F l_acc [J]
     specific_power: np.ndarray  # power_peak / m_act [W/kg]
     constants: Constants
+    sizing: str = "paper"  # how d was chosen, one of SIZINGS
 
     def scalar(self) -> dict[str, float]:
         """The design as a flat dict of Python floats (for a single design)."""
         return {name: float(getattr(self, name)) for name in DESIGN_QUANTITIES}
 
 
-# The numeric fields of Design, in order (everything but the constants).
+# The numeric fields of Design, in order (everything but the constants and the sizing).
 DESIGN_QUANTITIES: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(Design)
-                                           if f.name != "constants")
+                                           if f.name not in ("constants", "sizing"))
 
 
 def design_from_force(force: ArrayLike, m_hat: ArrayLike, l: ArrayLike,
-                      c: Constants = Constants()) -> Design:
-    """All derived quantities of the robot of leg length l, mass rate m_hat and force F."""
+                      c: Constants = Constants(), d_scale: ArrayLike = 1.0) -> Design:
+    """All derived quantities of the robot of leg length l, mass rate m_hat and force F, its
+    leg d_scale times the diameter of eq. (13) (1: the paper's sizing)."""
     m_hat = _as_float(m_hat)
     l = _as_float(l)
     force = _as_float(force)
     rho_act = actuator_mass_ratio(m_hat, c.k_act)
-    d = leg_diameter(m_hat, l, c)
+    d = leg_diameter(m_hat, l, c) * _as_float(d_scale)
     m_l = math.pi * l * d ** 2 * c.rho_fra * (rho_act + 1.0)  # eq. (9), as printed
     m_b = m_hat * m_l  # eq. (10)
     m_fra = m_l / (rho_act + 1.0)
@@ -293,29 +311,64 @@ def design_from_force(force: ArrayLike, m_hat: ArrayLike, l: ArrayLike,
     v_jum = e_los * v_acc
     accel = (force - m_b * c.g) / m_b
     power_peak = force * v_acc
+    design_load, p_buc = c.k_loa * m_b * c.g, buckling_load(d, l, c)
+    stroke_load = force + m_l * c.g
     return Design(
         J_hat=jump_rate_for_force(force, m_hat, m_total, c.g), m_hat=m_hat, l=l, l_acc=l_acc,
         rho_act=rho_act, d=d, m_b=m_b, m_l=m_l, m_fra=m_fra, m_act=m_act, M=m_total, F=force,
         F_hat=force / (m_act * c.g), e_los=e_los, v_acc=v_acc, v_jum=v_jum,
-        h_max=v_jum ** 2 / (2.0 * c.g), P=c.k_loa * m_b * c.g, P_buc=buckling_load(d, l, c),
+        h_max=v_jum ** 2 / (2.0 * c.g), P=design_load, P_buc=p_buc, P_str=stroke_load,
+        margin_design=p_buc / design_load, margin_stroke=p_buc / stroke_load,
         k_leg=c.e * (math.pi * d ** 2 / 4.0) / l, t_acc=v_acc / accel, power_peak=power_peak,
         energy=force * l_acc, specific_power=power_peak / m_act, constants=c)
 
 
 def design_for_jump_rate(j_hat: ArrayLike, m_hat: ArrayLike, l: ArrayLike,
-                         c: Constants = Constants()) -> Design:
-    """The robot of leg length l and mass rate m_hat that jumps J times its stroke (23)."""
-    m_total = total_mass(m_hat, l, c)
-    return design_from_force(force_for_jump_rate(j_hat, m_hat, m_total, c.g), m_hat, l, c)
+                         c: Constants = Constants(), d_scale: ArrayLike = 1.0) -> Design:
+    """The robot of leg length l and mass rate m_hat that jumps J times its stroke (23); its
+    leg d_scale times eq. (13)'s diameter (every mass scales with d^2)."""
+    m_total = total_mass(m_hat, l, c) * _as_float(d_scale) ** 2
+    return design_from_force(force_for_jump_rate(j_hat, m_hat, m_total, c.g), m_hat, l, c,
+                             d_scale)
 
 
 def design_for_force_mass_rate(f_hat: ArrayLike, m_hat: ArrayLike, l: ArrayLike,
-                               c: Constants = Constants()) -> Design:
-    """The robot of leg length l and mass rate m_hat whose actuator has F_hat (22)."""
+                               c: Constants = Constants(), d_scale: ArrayLike = 1.0) -> Design:
+    """The robot of leg length l and mass rate m_hat whose actuator has F_hat (22); its leg
+    d_scale times eq. (13)'s diameter."""
     m_hat = _as_float(m_hat)
     rho_act = actuator_mass_ratio(m_hat, c.k_act)
-    m_act = rho_act * total_mass(m_hat, l, c) / ((rho_act + 1.0) * (m_hat + 1.0))
-    return design_from_force(_as_float(f_hat) * m_act * c.g, m_hat, l, c)
+    m_act = (rho_act * total_mass(m_hat, l, c) * _as_float(d_scale) ** 2
+             / ((rho_act + 1.0) * (m_hat + 1.0)))
+    return design_from_force(_as_float(f_hat) * m_act * c.g, m_hat, l, c, d_scale)
+
+
+def strictly_sized(make: Callable[[float], Design]) -> Design:
+    """The design make(d_scale) with the smallest leg whose P_buc covers k_saf times its
+    design load and its stroke load: a fixed point in d, as d changes the masses, F and every
+    load. P_buc grows as d^4 and each load as d^a, 0 <= a <= 2 (a = 2 when F follows the
+    masses, less when F is fixed), so the step d <- d (k_saf max load / P_buc)^(1/3) shrinks
+    the error of log d by a factor (a - 1)/3, at least 3; it stops when d moves by less than
+    STRICT_TOLERANCE. Raises DesignError where it does not settle."""
+    scale, design = 1.0, make(1.0)
+    for _ in range(STRICT_MAX_ITERATIONS):
+        need = design.constants.k_saf * max(float(design.P), float(design.P_str))
+        step = (need / float(design.P_buc)) ** (1.0 / 3.0)
+        if not (math.isfinite(step) and step > 0.0):
+            break
+        scale *= step
+        design = make(scale)
+        if abs(step - 1.0) <= STRICT_TOLERANCE:
+            return dataclasses.replace(design, sizing="strict")
+    raise DesignError("sizing", "strict: no leg diameter covers the loads (the fixed point "
+                      f"in d did not settle in {STRICT_MAX_ITERATIONS} steps)")
+
+
+def limits_broken(design: Design) -> list[str]:
+    """Which loads of a scalar design exceed the leg's buckling load: "design", "stroke"."""
+    margins = {"design": design.margin_design, "stroke": design.margin_stroke}
+    return [name for name, margin in margins.items()
+            if float(margin) < 1.0 - MARGIN_ROUNDING]
 
 
 # --- One validated design, as the service answers it ----------------------------------------
@@ -338,13 +391,17 @@ def check_constants(c: Constants) -> None:
 
 def solve_design(leg_length: float, jump_rate: float = 0.0, mass_rate: float = 0.0,
                  force_mass_rate: float = 0.0,
-                 c: Constants = Constants()) -> tuple[Design, int]:
+                 c: Constants = Constants(), sizing: str = "paper") -> tuple[Design, int]:
     """Validate one design request and answer it; returns (design, objective).
 
     Exactly one of jump_rate (J to reach) and force_mass_rate (F_hat available) is > 0.
     mass_rate 0 chooses the optimum: min F_hat at that J, or max J at that F_hat. objective is
-    0 (m_hat given), 1 (min F_hat) or 2 (max J), as in ComputeDesign.srv. Raises DesignError.
+    0 (m_hat given), 1 (min F_hat) or 2 (max J), as in ComputeDesign.srv. sizing is one of
+    SIZINGS; the optimum m_hat is the paper's (strict sizing scales every mass and F alike, so
+    F_hat and J at a given m_hat do not change). Raises DesignError.
     """
+    if sizing not in SIZINGS:
+        raise DesignError("sizing", f"must be one of {', '.join(SIZINGS)}, got {sizing!r}")
     values = {"leg_length": leg_length, "jump_rate": jump_rate, "mass_rate": mass_rate,
               "force_mass_rate": force_mass_rate}
     for name, value in values.items():
@@ -369,12 +426,18 @@ def solve_design(leg_length: float, jump_rate: float = 0.0, mass_rate: float = 0
         if objective == 1:
             mass_rate = _cached_optimum(1, jump_rate, c.k_act)
         design = design_for_jump_rate(jump_rate, mass_rate, leg_length, c)
+        if sizing == "strict":
+            design = strictly_sized(
+                lambda k: design_for_jump_rate(jump_rate, mass_rate, leg_length, c, k))
     else:
         _check_positive_finite("force_mass_rate", force_mass_rate, FORCE_MASS_RATE_RANGE)
         objective = 0 if mass_rate > 0.0 else 2
         if objective == 2:
             mass_rate = _cached_optimum(2, force_mass_rate, c.k_act)
         design = design_for_force_mass_rate(force_mass_rate, mass_rate, leg_length, c)
+        if sizing == "strict":
+            design = strictly_sized(lambda k: design_for_force_mass_rate(
+                force_mass_rate, mass_rate, leg_length, c, k))
         if not float(design.J_hat) > 0.0:
             raise DesignError("force_mass_rate", (
                 f"F_hat = {force_mass_rate:g} cannot lift the body at m_hat = {mass_rate:.6g}: "

@@ -34,6 +34,9 @@ DESIGN = (
     Quantity("F", "force", "N", "actuator force F"),
     Quantity("P", "design_load", "N", "design load P"),
     Quantity("P_buc", "buckling_load", "N", "buckling load P_buc"),
+    Quantity("P_str", "stroke_load", "N", "stroke load F + m_l g"),
+    Quantity("margin_design", "design_load_margin", "-", "margin P_buc / P"),
+    Quantity("margin_stroke", "stroke_load_margin", "-", "margin P_buc / stroke load"),
     Quantity("k_leg", "leg_axial_stiffness", "N/m", "leg axial stiffness EA/l"),
     Quantity("v_acc", "stroke_velocity", "m/s", "stroke-end speed v_acc"),
     Quantity("v_jum", "jump_velocity", "m/s", "lift-off speed v_jum"),
@@ -54,6 +57,7 @@ CONSTANTS = (
     Quantity("E", "e", "N/m^2", "Young's modulus E"),
     Quantity("lacc_ratio", "lacc_ratio", "-", "stroke ratio l_acc/l"),
     Quantity("g", "g", "m/s^2", "gravity g"),
+    Quantity("k_saf", "k_saf", "-", "strict sizing safety factor k_saf"),
 )
 
 # Unit of every JSON key of a design, constants included.
@@ -63,10 +67,14 @@ UNITS: dict[str, str] = {q.key: q.unit for q in DESIGN + CONSTANTS}
 def design_report(design, objective: int, design_id: str) -> dict:
     """A scalar model.Design as the flat JSON object jumpctl prints (SI units): its id, how m^
     was chosen (objective 0 = given), every quantity and the constants used."""
+    from jump_design_pkg import model
+
     out: dict = {"design_id": design_id, "mass_rate_optimal": objective != 0,
                  "mass_rate_objective": int(objective)}
     for q in DESIGN:
         out[q.key] = float(getattr(design, q.key))
     for q in CONSTANTS:
         out[q.key] = float(getattr(design.constants, q.field))
+    out["sizing"] = design.sizing
+    out["limits_broken"] = model.limits_broken(design)
     return out

@@ -34,7 +34,7 @@ NODE_NAMES = ("design_node", "sim_node", "monitor_node", "sweep_node")
 # given before it starts anything (test_parameters.py pins this to the nodes themselves).
 # Each node still checks ranges itself, at declaration.
 NODE_PARAMETERS: dict[str, dict[str, type]] = {
-    "design_node": {name: float for name in ("k_loa", "k_act", "n", "rho_fra", "e",
+    "design_node": {name: float for name in ("k_loa", "k_act", "n", "rho_fra", "e", "k_saf",
                                               "lacc_ratio", "g")},
     "sim_node": {"force_scale": float, "timestep": float, "flight_timestep": float,
                  "landing_mode": str, "publish_rate": float, "clock_rate": float,

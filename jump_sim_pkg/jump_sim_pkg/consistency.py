@@ -19,8 +19,8 @@ def _constants(design: dict) -> model.Constants:
 
 
 def rederived(design: dict) -> tuple[dict, list[str]]:
-    """(the library's design for this design's force, mass rate, leg length and constants;
-    the message fields whose figures contradict it). With contradictions, the rederived
+    """(the library's design for this design's force, mass rate, leg length, constants and
+    sizing; the message fields whose figures contradict it). With contradictions, the rederived
     figures may be NaN: the design is not one the library could have answered."""
     inputs = {"force": design.get("F"), "mass_rate": design.get("m_hat"),
               "leg_length": design.get("l"),
@@ -29,10 +29,17 @@ def rederived(design: dict) -> tuple[dict, list[str]]:
            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0)]
     if bad:
         return {}, bad
+    sizing = design.get("sizing", "paper")
+    if sizing not in model.SIZINGS:
+        return {}, ["sizing"]
     try:
         constants = _constants(design)
-        fresh = model.design_from_force(float(design["F"]), float(design["m_hat"]),
-                                        float(design["l"]), constants).scalar()
+
+        def robot(d_scale: float) -> model.Design:
+            return model.design_from_force(float(design["F"]), float(design["m_hat"]),
+                                           float(design["l"]), constants, d_scale)
+
+        fresh = (robot(1.0) if sizing == "paper" else model.strictly_sized(robot)).scalar()
     except (ArithmeticError, ValueError, KeyError) as error:
         return {}, [f"design ({type(error).__name__}: {error})"]
     fields = {q.key: q.field for q in quantities.DESIGN}

@@ -24,6 +24,7 @@ from typing import Optional
 
 from jump_design_pkg import convert as design_convert
 from jump_design_pkg import quantities
+from jump_design_pkg.model import SIZINGS
 from jump_design_pkg.wire import LANDING_MODES
 from jump_msgs_defs.msg import JumpResult, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
@@ -53,7 +54,8 @@ def design_request(args) -> ComputeDesign.Request:
     """A ComputeDesign request from the command line; Refused names a bad --set."""
     request = ComputeDesign.Request(jump_rate=args.jump_rate or 0.0, leg_length=args.leg_length,
                                     mass_rate=args.mass_rate or 0.0,
-                                    force_mass_rate=getattr(args, "force_mass_rate", 0.0) or 0.0)
+                                    force_mass_rate=getattr(args, "force_mass_rate", 0.0) or 0.0,
+                                    sizing=SIZINGS.index(getattr(args, "sizing", "paper")))
     for item in getattr(args, "set", None) or []:
         name, eq, text = item.partition("=")
         if not eq or name not in _CONSTANT_FIELDS:
@@ -78,6 +80,8 @@ def design_table(design: dict) -> str:
     """A readable table of a design dict (the JSON keys) with units."""
     rows = [(label, f"{design[key]:.6g}", design_convert.UNITS[key]) for key, label in DESIGN_ROWS]
     rows.append(("m^ chosen by the service", str(design["mass_rate_optimal"]).lower(), ""))
+    rows.append(("leg sizing", design["sizing"], ""))
+    rows.append(("limits broken", ", ".join(design["limits_broken"]) or "none", ""))
     rows += [(f"constant {key}", f"{design[key]:.6g}", design_convert.UNITS[key])
              for key in design_convert.CONSTANT_KEYS.values()]
     return _format_table(rows)
@@ -183,7 +187,10 @@ def run_jump_call(client, args) -> tuple[int, dict]:
         raise Refused(result.message)
     verdict = client.verdict(response.design.design_id, timeout_sec=10.0)
     report = jump_report(design_convert.design_msg_to_dict(response.design), result, verdict)
-    return (EXIT_OK if verdict is not None and verdict.passed else EXIT_FAILED), report
+    held = verdict is not None and verdict.passed
+    if args.strict:
+        held = held and verdict.leg_load_ok
+    return (EXIT_OK if held else EXIT_FAILED), report
 
 
 def cmd_jump(args) -> int:
@@ -293,7 +300,7 @@ def cmd_sweep(args) -> int:
     if args.landing is not None:
         import dataclasses
         config = dataclasses.replace(config, landing=LANDING_NAMES[args.landing])
-    settings = sweep.SweepSettings(constants=constants, config=config)
+    settings = sweep.SweepSettings(constants=constants, config=config, sizing=args.sizing)
     try:
         points = grid.points()
         settings.check()
@@ -411,6 +418,9 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--set", action="append", metavar="NAME=VALUE",
                        help="a design constant for this request: "
                             + " ".join(_CONSTANT_FIELDS))
+        p.add_argument("--sizing", choices=SIZINGS, default="paper",
+                       help="leg diameter: paper, eq. (13) (default), or strict: the smallest "
+                            "that carries k_saf times the design and stroke loads")
         p.add_argument("--json", action="store_true", help="one JSON object, SI units")
 
     p = sub.add_parser("design", help="design a robot through the design service")
@@ -424,6 +434,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--landing", choices=LANDING_MODES, default=None,
                    help="landing model (default: the sim node's parameter, brake)")
     p.add_argument("--render", metavar="FILE.png", help="also write a filmstrip and a plot")
+    p.add_argument("--strict", action="store_true",
+                   help="exit 0 only when the prediction held and the leg holds too")
     p.set_defaults(func=cmd_jump)
 
     p = sub.add_parser(
@@ -443,6 +455,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a design constant for every row: " + " ".join(_CONSTANT_FIELDS))
     p.add_argument("--landing", choices=LANDING_MODES, default=None,
                    help="landing model (default brake)")
+    p.add_argument("--sizing", choices=SIZINGS, default="paper",
+                   help="every row's leg: paper, eq. (13) (default), or strict")
     p.add_argument("--workers", type=int, default=None,
                    help="local Dask workers (default: one per core); 1 = in this process")
     p.add_argument("--scheduler", metavar="ADDR", default=None,

@@ -19,7 +19,7 @@ from jump_msgs_defs.msg import JumpResult, JumpState, JumpVerdict
 
 from jump_sim_pkg import consistency
 from jump_sim_pkg.convert import result_to_dict, verdict_msg
-from jump_sim_pkg.verdict import Tolerances, judge
+from jump_sim_pkg.verdict import Tolerances, judge, leg_fails
 
 KEPT_DESIGNS = 10000  # designs remembered for pairing, oldest forgotten first [-]
 
@@ -129,7 +129,9 @@ class MonitorNode(Node):
         verdict = verdict_msg(design_id, values)
         verdict.header.stamp = self.get_clock().now().to_msg()
         self._verdict_pub.publish(verdict)
-        if not verdict.passed:
+        # a leg that buckles during the push breaks the robot before it leaves the ground;
+        # one that buckles at landing, after the jump it was designed for
+        if not verdict.passed or "stroke" in leg_fails(values):
             level = DiagnosticStatus.ERROR
         elif not verdict.leg_load_ok:
             level = DiagnosticStatus.WARN

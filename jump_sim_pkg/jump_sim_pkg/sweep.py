@@ -129,12 +129,16 @@ class SweepSettings:
     config: SimConfig = DEFAULT_CONFIG  # force_scale comes from each point
     tolerances: Tolerances = Tolerances()
     id_prefix: str = "sweep-"  # row i's design id is f"{id_prefix}{i}"
+    sizing: str = "paper"  # how every row's leg is sized, one of model.SIZINGS
     # A given m^ whose F^ cannot lift the body (the paper's point A) is refused by the library;
     # with this set, its robot is built anyway and jumped, so the simulation shows it stays down.
     simulate_unliftable: bool = False
 
     def check(self) -> None:
         """Raise GridError naming the first bad constant or setting."""
+        if self.sizing not in model.SIZINGS:
+            raise GridError("sizing", f"must be one of {', '.join(model.SIZINGS)}, "
+                            f"got {self.sizing!r}")
         try:
             model.check_constants(self.constants)
         except model.DesignError as error:
@@ -157,7 +161,8 @@ def run_point(point: DesignPoint, settings: SweepSettings, index: int = 0) -> di
     try:
         design, objective = model.solve_design(
             point.leg_length, jump_rate=point.jump_rate, mass_rate=point.mass_rate,
-            force_mass_rate=point.force_mass_rate, c=settings.constants)
+            force_mass_rate=point.force_mass_rate, c=settings.constants,
+            sizing=settings.sizing)
     except model.DesignError as error:
         design = _unliftable(point, settings) if settings.simulate_unliftable else None
         if design is None:
@@ -350,7 +355,8 @@ def _columns() -> tuple[Column, ...]:
     inputs = [Column(f"requested_{name}", "-" if name != "leg_length" else "m", "point", name)
               for name in GRID_FIELDS]
     design = [Column(q.key, q.unit, "design", q.key) for q in quantities.DESIGN
-              if q.key in ("m_hat", "M", "d", "F", "F_hat", "P_buc")]
+              if q.key in ("m_hat", "M", "d", "F", "F_hat", "P_buc", "P_str",
+                           "margin_stroke")]
     checked = []
     for name, predicted, unit in (("h_max", "h_max", "m"), ("jump_rate", "J_hat", "-"),
                                   ("v_liftoff", "v_jum", "m/s"), ("e_los", "e_los", "-")):

@@ -83,9 +83,11 @@ class SweepNode(Node):
             max_sim_time=s.max_sim_time,
             landing=(Landing(s.landing_mode) if s.landing_mode != SimSettings.LANDING_DEFAULT
                      else sweep.DEFAULT_CONFIG.landing))
+        if goal.sizing >= len(model.SIZINGS):
+            raise sweep.GridError("sizing", f"unknown value {goal.sizing}")
         settings = sweep.SweepSettings(
             constants=constants_from_msg(goal.constants, model.Constants()), config=config,
-            id_prefix=id_prefix)
+            id_prefix=id_prefix, sizing=model.SIZINGS[goal.sizing])
         settings.check()
         workers = goal.workers or self.get_parameter("workers").value or None
         if workers is not None and workers > sweep.MAX_WORKERS:

@@ -32,7 +32,9 @@ def judge(design: dict, result: dict, tolerances: Tolerances) -> dict:
     """Compare a result (sim status and measured figures) with its design's prediction.
 
     Returns the verdict as a dict with the JumpVerdict field names. A jump that did not run to
-    the end fails with the sim's reason. The leg load is a separate finding (leg_load_ok).
+    the end fails with the sim's reason. Whether the leg holds is a separate finding
+    (leg_load_ok, and leg_fails() says where); the reason says both, the worse first: a leg
+    that buckles leads ("LEG FAILS ...") even when the physics agreed with the prediction.
     """
     verdict: dict = {"passed": True, "missing": False}
     failures, figures = [], []
@@ -67,6 +69,19 @@ def judge(design: dict, result: dict, tolerances: Tolerances) -> dict:
         verdict["reason"] = "FAIL: " + "; ".join(failures)
     else:
         verdict["reason"] = "PASS: " + "; ".join(figures)
-    if legs:
-        verdict["reason"] += f"; leg {'within' if leg_ok else 'EXCEEDS'} P_buc = {p_buc:.4g} N ({legs})"
+    if legs and leg_ok:
+        verdict["reason"] += f"; leg within P_buc = {p_buc:.4g} N ({legs})"
+    elif legs:
+        where = " and ".join(PHASE_WORDS[phase] for phase in leg_fails(verdict))
+        verdict["reason"] = (f"LEG FAILS {where}: P_buc = {p_buc:.4g} N ({legs}); "
+                             + verdict["reason"])
     return verdict
+
+
+PHASE_WORDS = {"stroke": "during the push", "landing": "at landing"}
+
+
+def leg_fails(verdict: dict) -> list[str]:
+    """Where the measured leg load exceeded P_buc: "stroke", "landing" (in that order)."""
+    return [phase for phase in PHASE_WORDS
+            if verdict.get(f"peak_leg_load_{phase}", 0.0) > verdict.get("buckling_load", 0.0)]

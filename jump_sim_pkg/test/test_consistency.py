@@ -35,3 +35,13 @@ def test_a_self_contradicting_design_is_named(key, value, field):
     design[key] = value if key not in ("M",) else design[key] * value
     _, reason = consistency.check(design)
     assert field in reason, reason
+
+
+def test_a_strictly_sized_design_agrees_with_itself_and_not_when_called_paper():
+    design, objective = model.solve_design(0.01, jump_rate=3.0, mass_rate=0.2, sizing="strict")
+    strict = quantities.design_report(design, objective, "x")
+    assert consistency.check(strict)[1] == ""
+    _, reason = consistency.check({**strict, "sizing": "paper"})
+    assert "leg_diameter" in reason, reason  # its leg is not eq. (13)'s
+    _, reason = consistency.check({**strict, "sizing": "loose"})
+    assert "sizing" in reason, reason

@@ -44,7 +44,11 @@ def test_leg_overload_is_a_separate_finding():
     verdict = judge(DESIGN, result(peak_leg_load_landing=5.0), Tolerances())
     assert verdict["passed"] and not verdict["leg_load_ok"]
     assert verdict["leg_load_margin_landing"] == pytest.approx(0.217 / 5.0)
-    assert "EXCEEDS" in verdict["reason"]
+    assert verdict["reason"].startswith("LEG FAILS at landing: P_buc = 0.217 N")
+    assert "; PASS: h_max" in verdict["reason"]  # the physics' finding, said second
+    pushed = judge(DESIGN, result(peak_leg_load_stroke=1.0, peak_leg_load_landing=5.0),
+                   Tolerances())
+    assert pushed["reason"].startswith("LEG FAILS during the push and at landing")
 
 
 def test_degenerate_prediction_fails_instead_of_crashing():

@@ -1,0 +1,88 @@
+"""Strict sizing and the leg's load margins (no ROS): the paper's answer unchanged by default,
+the strict fixed point on its constraint and the smallest leg that meets it."""
+
+import dataclasses
+import math
+
+import pytest
+
+from jump_design_pkg import model, quantities
+
+# (J^, m^) of designs whose paper-sized leg buckles during the push, and of the paper's optimum
+# (m^ = 0 asks for it), whose leg holds.
+OVERLOADED = [(0.92, 0.2), (3.0, 0.2), (3.0, 0.5)]
+HOLDING = [(0.92, 0.0), (0.05, 20.0)]
+
+
+def _min_margin(design: model.Design) -> float:
+    return min(float(design.margin_design), float(design.margin_stroke))
+
+
+@pytest.mark.parametrize("j_hat,m_hat", OVERLOADED + HOLDING)
+def test_margins_are_the_buckling_load_over_each_load(j_hat, m_hat):
+    design, _ = model.solve_design(0.1, jump_rate=j_hat, mass_rate=m_hat)
+    assert float(design.P_str) == pytest.approx(float(design.F + design.m_l * design.constants.g),
+                                                rel=1e-15)
+    assert float(design.margin_stroke) == pytest.approx(float(design.P_buc / design.P_str),
+                                                        rel=1e-15)
+    # the paper's sizing: P_buc is the design load, exactly
+    assert float(design.margin_design) == pytest.approx(1.0, rel=1e-12)
+
+
+def test_the_issue_s_figures_stroke_load_1_96_and_5_7_times_p_buc_at_m_0_2():
+    low, _ = model.solve_design(0.01, jump_rate=0.92, mass_rate=0.2)
+    high, _ = model.solve_design(0.01, jump_rate=3.0, mass_rate=0.2)
+    assert 1.0 / float(low.margin_stroke) == pytest.approx(1.956, abs=1e-3)
+    assert 1.0 / float(high.margin_stroke) == pytest.approx(5.70, abs=1e-2)
+    assert model.limits_broken(low) == ["stroke"] == model.limits_broken(high)
+
+
+@pytest.mark.parametrize("k_saf", [1.0, 2.5])
+@pytest.mark.parametrize("j_hat,m_hat", OVERLOADED + HOLDING)
+@pytest.mark.parametrize("l", [0.01, 1.0])
+def test_strict_sizing_meets_its_constraint_to_1e_9_with_the_smallest_leg(j_hat, m_hat, l,
+                                                                          k_saf):
+    c = dataclasses.replace(model.Constants(), k_saf=k_saf)
+    strict, _ = model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat, c=c, sizing="strict")
+    assert strict.sizing == "strict"
+    assert abs(_min_margin(strict) / k_saf - 1.0) < 1e-9  # on the constraint: binding
+    paper, _ = model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat, c=c)
+    # the same robot but for its leg: the same J^, m^ and F^ (every mass and F scale with d^2)
+    for key in ("J_hat", "m_hat", "F_hat", "e_los", "h_max"):
+        assert float(getattr(strict, key)) == pytest.approx(float(getattr(paper, key)),
+                                                            rel=1e-12)
+    # the smallest: a leg one part in a million thinner breaks the constraint
+    scale = float(strict.d / paper.d)
+    thinner = model.design_for_jump_rate(j_hat, float(strict.m_hat), l, c, scale * (1 - 1e-6))
+    assert _min_margin(thinner) < k_saf * (1.0 - 1e-7)
+
+
+def test_strict_sizing_of_a_leg_that_already_holds_is_the_paper_s_design():
+    paper, _ = model.solve_design(1.0, jump_rate=0.92)
+    strict, _ = model.solve_design(1.0, jump_rate=0.92, sizing="strict")
+    assert not model.limits_broken(paper)
+    for key in model.DESIGN_QUANTITIES:
+        assert float(getattr(strict, key)) == pytest.approx(float(getattr(paper, key)),
+                                                            rel=1e-9), key
+
+
+def test_strict_sizing_of_a_force_mass_rate_question_holds_the_leg_too():
+    strict, _ = model.solve_design(0.1, force_mass_rate=30.0, mass_rate=0.2, sizing="strict")
+    paper, _ = model.solve_design(0.1, force_mass_rate=30.0, mass_rate=0.2)
+    assert model.limits_broken(paper) == ["stroke"]
+    assert not model.limits_broken(strict) and abs(_min_margin(strict) - 1.0) < 1e-9
+    assert float(strict.F_hat) == pytest.approx(30.0, rel=1e-12)
+
+
+def test_an_unknown_sizing_is_refused_by_name():
+    with pytest.raises(model.DesignError) as refused:
+        model.solve_design(0.1, jump_rate=0.92, sizing="loose")
+    assert refused.value.field == "sizing"
+
+
+def test_the_report_carries_the_sizing_the_margins_and_the_limits_broken():
+    report = quantities.design_report(model.solve_design(0.01, jump_rate=3.0, mass_rate=0.2)[0],
+                                      0, "x")
+    assert report["sizing"] == "paper" and report["limits_broken"] == ["stroke"]
+    assert [key for key in report if "margin" in key] == ["margin_design", "margin_stroke"]
+    assert math.isclose(report["margin_stroke"], 1.0 / 5.7, rel_tol=1e-3)
