@@ -360,7 +360,8 @@ def test_a_leg_that_buckles_in_the_push_leads_the_verdict_and_fails_strict(start
     ours = report["design"]["design_id"]
     while time.monotonic() < deadline and not any(s.hardware_id == ours for s in diagnostics):
         time.sleep(0.05)
-    assert [s.level for s in diagnostics if s.hardware_id == ours] == [DiagnosticStatus.ERROR]
+    assert [s.level for s in diagnostics if s.hardware_id == ours] == [DiagnosticStatus.ERROR], [
+        (s.level, s.message) for s in diagnostics if s.hardware_id == ours]
 
 
 def test_monitor_ignores_phase_events_that_arrive_after_the_result(start_stack, stack_client):

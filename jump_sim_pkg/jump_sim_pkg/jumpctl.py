@@ -20,6 +20,7 @@ import json
 import math
 import subprocess
 import sys
+import time
 from typing import Optional
 
 from jump_design_pkg import convert as design_convert
@@ -92,12 +93,20 @@ def stack_for_call(client, nodes: tuple[str, ...], ready, params: Optional[dict]
     """Yield with `nodes` serving: a running stack where one answers, else one for this call.
 
     A stack whose nodes are in the ROS graph but not yet all discovered is waited for, not
-    duplicated: two design services or sim nodes in one domain would answer the same call.
+    duplicated: two design services or sim nodes in one domain would answer the same call (two
+    monitors, two verdicts per jump). Discovery of a running node can take 3 s here, so the
+    graph is watched for as long as `jumpctl up` looks (stack.probe_seconds()) before a stack
+    is started for this call.
     """
+    from jump_sim_pkg.stack import probe_seconds
     if ready(DISCOVERY_WAIT):
         yield
         return
+    deadline = time.monotonic() + max(0.0, probe_seconds() - DISCOVERY_WAIT)
     seen = client.nodes_seen(nodes)
+    while not seen and time.monotonic() < deadline:
+        time.sleep(0.05)
+        seen = client.nodes_seen(nodes)
     if seen:
         if not ready(START_WAIT):
             raise RuntimeError(f"{', '.join(seen)} running, but the rest of {', '.join(nodes)} "
@@ -276,7 +285,6 @@ def cmd_sweep(args) -> int:
     import csv
     import os
     import pathlib
-    import time
     from jump_sim_pkg import sweep
     scheduler = args.scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
     if args.workers is not None and not 1 <= args.workers <= sweep.MAX_WORKERS:
@@ -362,7 +370,6 @@ def _summary_line(summary: dict, out: Optional[str]) -> str:
 
 def _sweep_figure(args, scheduler: Optional[str]) -> int:
     import pathlib
-    import time
     from jump_sim_pkg import sweep, sweep_figures
     from jump_sim_pkg.jump import Status
     if args.figure not in sweep_figures.FIGURES:

@@ -145,7 +145,8 @@ def parse_params(items: list[str]) -> dict[str, dict]:
 DISCOVERY_PROBE = 4.0  # [s]
 
 
-def _probe_seconds() -> float:
+def probe_seconds() -> float:
+    """How long to look for a running stack before starting one [s] (DISCOVERY_PROBE)."""
     try:
         return max(0.0, float(os.environ.get("JUMP_STACK_PROBE", DISCOVERY_PROBE)))
     except ValueError:
@@ -161,7 +162,7 @@ def running_stack_nodes(timeout_sec: Optional[float] = None) -> list[str]:
                  f"{SIMULATE_ACTION}/_action/send_goal": "sim_node",
                  f"{SWEEP_ACTION}/_action/send_goal": "sweep_node"}
     with RosClient("jump_stack_probe", background=False, handle_signals=False) as probe:
-        deadline = time.monotonic() + (_probe_seconds() if timeout_sec is None else timeout_sec)
+        deadline = time.monotonic() + (probe_seconds() if timeout_sec is None else timeout_sec)
         while True:
             seen = set(probe.nodes_seen(NODES))
             seen |= {node for name, node in served_by.items()
