@@ -137,7 +137,7 @@ def test_jumpctl_design_json_and_refusal(start_stack):
 def test_an_overloaded_leg_is_flagged_and_strict_sizing_holds_it(design_client):
     paper = design_client.design(request(jump_rate=3.0, leg_length=0.01, mass_rate=0.2))
     assert paper.success, paper.message
-    assert list(paper.design.limits_broken) == ["stroke"]
+    assert list(paper.design.limits_broken) == ["stroke", "landing"]
     assert paper.design.sizing == ComputeDesign.Request.SIZING_PAPER
     assert "WARNING: the leg buckles: stroke load F + m_l g = 5.7 P_buc" in paper.message
     strict = design_client.design(request(jump_rate=3.0, leg_length=0.01, mass_rate=0.2,
@@ -145,7 +145,8 @@ def test_an_overloaded_leg_is_flagged_and_strict_sizing_holds_it(design_client):
     assert strict.success and "WARNING" not in strict.message, strict.message
     d = strict.design
     assert list(d.limits_broken) == [] and d.sizing == ComputeDesign.Request.SIZING_STRICT
-    assert abs(d.stroke_load_margin - 1.0) < 1e-9 and d.leg_diameter > paper.design.leg_diameter
+    assert abs(d.landing_load_margin - 1.0) < 1e-9 and d.stroke_load_margin > 1.0
+    assert d.leg_diameter > paper.design.leg_diameter
     assert_allclose(d.jump_rate, 3.0, rtol=1e-12)
     unknown = design_client.design(request(jump_rate=3.0, leg_length=0.01, sizing=7))
     assert not unknown.success and "sizing" in unknown.message

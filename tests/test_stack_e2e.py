@@ -347,7 +347,7 @@ def test_a_leg_that_buckles_in_the_push_leads_the_verdict_and_fails_strict(start
     report = json.loads(lenient.stdout)
     assert report["verdict"]["passed"] and not report["verdict"]["leg_load_ok"]
     assert report["verdict"]["reason"].startswith("LEG FAILS during the push"), report
-    assert report["design"]["limits_broken"] == ["stroke"]
+    assert report["design"]["limits_broken"] == ["stroke", "landing"]
     strict = run_jumpctl(*overloaded, "--strict")
     assert strict.returncode == 1, strict.stdout
     assert "verdict: LEG FAILS during the push" in strict.stdout

@@ -110,7 +110,8 @@ def limits_warning(design: model.Design) -> str:
     if not broken:
         return ""
     loads = {"design": ("design load k_loa m_b g", design.P),
-             "stroke": ("stroke load F + m_l g", design.P_str)}
+             "stroke": ("stroke load F + m_l g", design.P_str),
+             "landing": ("braked landing load", design.P_land)}
     named = "; ".join(f"{loads[name][0]} = {float(loads[name][1] / design.P_buc):.3g} P_buc"
                       for name in broken)
     return (f"; WARNING: the leg buckles: {named} (sizing strict sizes the leg for every "

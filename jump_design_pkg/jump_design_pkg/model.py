@@ -68,7 +68,7 @@ FORCE_MASS_RATE_RANGE = (1e-9, 1e12)  # [-]
 
 # How the leg diameter is chosen (ComputeDesign.srv SIZING_*): `paper`, eq. (13), P_buc =
 # k_loa m_b g; `strict`, the smallest d whose P_buc covers k_saf times the largest of the
-# design load and the stroke load F + m_l g (docs/model.md, "Strict sizing").
+# design load, the stroke load F + m_l g and the braked landing load (docs/model.md).
 SIZINGS = ("paper", "strict")
 STRICT_TOLERANCE = 1e-12  # relative change of d at which the strict sizing stops [-]
 STRICT_MAX_ITERATIONS = 200  # [-]
@@ -271,8 +271,10 @@ class Design:
     P: np.ndarray  # design load k_loa m_b g [N]
     P_buc: np.ndarray  # Euler buckling load of the leg [N]
     P_str: np.ndarray  # stroke load: the column's load during the push, F + m_l g [N]
+    P_land: np.ndarray  # braked landing load, 2 v_jum sqrt(k_leg m_l) + F + m_l g [N]
     margin_design: np.ndarray  # P_buc / P [-]
     margin_stroke: np.ndarray  # P_buc / P_str [-]
+    margin_landing: np.ndarray  # P_buc / P_land [-]
     k_leg: np.ndarray  # axial stiffness of the leg column E A / l [N/m]
     t_acc: np.ndarray  # stroke time [s]
     power_peak: np.ndarray  # F v_acc [W]
@@ -313,13 +315,18 @@ def design_from_force(force: ArrayLike, m_hat: ArrayLike, l: ArrayLike,
     power_peak = force * v_acc
     design_load, p_buc = c.k_loa * m_b * c.g, buckling_load(d, l, c)
     stroke_load = force + m_l * c.g
+    k_leg = c.e * (math.pi * d ** 2 / 4.0) / l
+    # the leg strikes at v_jum a critically damped contact of its own stiffness: the damper
+    # takes the whole speed at once, 2 v sqrt(k m_l), the peak; the braked body adds up to F
+    landing_load = 2.0 * v_jum * _sqrt(k_leg * m_l) + stroke_load
     return Design(
         J_hat=jump_rate_for_force(force, m_hat, m_total, c.g), m_hat=m_hat, l=l, l_acc=l_acc,
         rho_act=rho_act, d=d, m_b=m_b, m_l=m_l, m_fra=m_fra, m_act=m_act, M=m_total, F=force,
         F_hat=force / (m_act * c.g), e_los=e_los, v_acc=v_acc, v_jum=v_jum,
         h_max=v_jum ** 2 / (2.0 * c.g), P=design_load, P_buc=p_buc, P_str=stroke_load,
-        margin_design=p_buc / design_load, margin_stroke=p_buc / stroke_load,
-        k_leg=c.e * (math.pi * d ** 2 / 4.0) / l, t_acc=v_acc / accel, power_peak=power_peak,
+        P_land=landing_load, margin_design=p_buc / design_load,
+        margin_stroke=p_buc / stroke_load, margin_landing=p_buc / landing_load,
+        k_leg=k_leg, t_acc=v_acc / accel, power_peak=power_peak,
         energy=force * l_acc, specific_power=power_peak / m_act, constants=c)
 
 
@@ -345,14 +352,15 @@ def design_for_force_mass_rate(f_hat: ArrayLike, m_hat: ArrayLike, l: ArrayLike,
 
 def strictly_sized(make: Callable[[float], Design]) -> Design:
     """The design make(d_scale) with the smallest leg whose P_buc covers k_saf times its
-    design load and its stroke load: a fixed point in d, as d changes the masses, F and every
+    design load, its stroke load and its braked landing load: a fixed point in d, as d changes the masses, F and every
     load. P_buc grows as d^4 and each load as d^a, 0 <= a <= 2 (a = 2 when F follows the
     masses, less when F is fixed), so the step d <- d (k_saf max load / P_buc)^(1/3) shrinks
     the error of log d by a factor (a - 1)/3, at least 3; it stops when d moves by less than
     STRICT_TOLERANCE. Raises DesignError where it does not settle."""
     scale, design = 1.0, make(1.0)
     for _ in range(STRICT_MAX_ITERATIONS):
-        need = design.constants.k_saf * max(float(design.P), float(design.P_str))
+        need = design.constants.k_saf * max(float(design.P), float(design.P_str),
+                                            float(design.P_land))
         step = (need / float(design.P_buc)) ** (1.0 / 3.0)
         if not (math.isfinite(step) and step > 0.0):
             break
@@ -365,8 +373,10 @@ def strictly_sized(make: Callable[[float], Design]) -> Design:
 
 
 def limits_broken(design: Design) -> list[str]:
-    """Which loads of a scalar design exceed the leg's buckling load: "design", "stroke"."""
-    margins = {"design": design.margin_design, "stroke": design.margin_stroke}
+    """Which loads of a scalar design exceed the leg's buckling load: "design", "stroke",
+    "landing"."""
+    margins = {"design": design.margin_design, "stroke": design.margin_stroke,
+               "landing": design.margin_landing}
     return [name for name, margin in margins.items()
             if float(margin) < 1.0 - MARGIN_ROUNDING]
 

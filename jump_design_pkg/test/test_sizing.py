@@ -15,7 +15,8 @@ HOLDING = [(0.92, 0.0), (0.05, 20.0)]
 
 
 def _min_margin(design: model.Design) -> float:
-    return min(float(design.margin_design), float(design.margin_stroke))
+    return min(float(design.margin_design), float(design.margin_stroke),
+               float(design.margin_landing))
 
 
 @pytest.mark.parametrize("j_hat,m_hat", OVERLOADED + HOLDING)
@@ -34,7 +35,7 @@ def test_the_issue_s_figures_stroke_load_1_96_and_5_7_times_p_buc_at_m_0_2():
     high, _ = model.solve_design(0.01, jump_rate=3.0, mass_rate=0.2)
     assert 1.0 / float(low.margin_stroke) == pytest.approx(1.956, abs=1e-3)
     assert 1.0 / float(high.margin_stroke) == pytest.approx(5.70, abs=1e-2)
-    assert model.limits_broken(low) == ["stroke"] == model.limits_broken(high)
+    assert model.limits_broken(low) == ["stroke", "landing"] == model.limits_broken(high)
 
 
 @pytest.mark.parametrize("k_saf", [1.0, 2.5])
@@ -58,8 +59,10 @@ def test_strict_sizing_meets_its_constraint_to_1e_9_with_the_smallest_leg(j_hat,
 
 
 def test_strict_sizing_of_a_leg_that_already_holds_is_the_paper_s_design():
-    paper, _ = model.solve_design(1.0, jump_rate=0.92)
-    strict, _ = model.solve_design(1.0, jump_rate=0.92, sizing="strict")
+    # a load factor high enough for the design load to bind over the landing's (about 95 P)
+    c = dataclasses.replace(model.Constants(), k_loa=1e4)
+    paper, _ = model.solve_design(1.0, jump_rate=0.92, c=c)
+    strict, _ = model.solve_design(1.0, jump_rate=0.92, c=c, sizing="strict")
     assert not model.limits_broken(paper)
     for key in model.DESIGN_QUANTITIES:
         assert float(getattr(strict, key)) == pytest.approx(float(getattr(paper, key)),
@@ -69,9 +72,17 @@ def test_strict_sizing_of_a_leg_that_already_holds_is_the_paper_s_design():
 def test_strict_sizing_of_a_force_mass_rate_question_holds_the_leg_too():
     strict, _ = model.solve_design(0.1, force_mass_rate=30.0, mass_rate=0.2, sizing="strict")
     paper, _ = model.solve_design(0.1, force_mass_rate=30.0, mass_rate=0.2)
-    assert model.limits_broken(paper) == ["stroke"]
+    assert model.limits_broken(paper) == ["stroke", "landing"]
     assert not model.limits_broken(strict) and abs(_min_margin(strict) - 1.0) < 1e-9
     assert float(strict.F_hat) == pytest.approx(30.0, rel=1e-12)
+
+
+def test_the_paper_s_example_lands_at_50_times_its_buckling_load():
+    design, _ = model.solve_design(1.0, jump_rate=0.92, mass_rate=1.9)
+    assert 1.0 / float(design.margin_landing) == pytest.approx(49.8, abs=0.1)
+    k_leg, v = float(design.k_leg), float(design.v_jum)
+    assert float(design.P_land) == pytest.approx(
+        2.0 * v * math.sqrt(k_leg * float(design.m_l)) + float(design.P_str), rel=1e-15)
 
 
 def test_an_unknown_sizing_is_refused_by_name():
@@ -83,6 +94,7 @@ def test_an_unknown_sizing_is_refused_by_name():
 def test_the_report_carries_the_sizing_the_margins_and_the_limits_broken():
     report = quantities.design_report(model.solve_design(0.01, jump_rate=3.0, mass_rate=0.2)[0],
                                       0, "x")
-    assert report["sizing"] == "paper" and report["limits_broken"] == ["stroke"]
-    assert [key for key in report if "margin" in key] == ["margin_design", "margin_stroke"]
+    assert report["sizing"] == "paper" and report["limits_broken"] == ["stroke", "landing"]
+    assert [key for key in report if "margin" in key] == ["margin_design", "margin_stroke",
+                                                          "margin_landing"]
     assert math.isclose(report["margin_stroke"], 1.0 / 5.7, rel_tol=1e-3)

@@ -45,17 +45,18 @@ def main(argv=None) -> int:
     print("The paper's E = 6.9e11 N/m^2 is Table II as printed; the landing loads show a leg "
           "sized for k_loa*m_b*g alone does not survive a rigid-ground landing.")
     from jump_design_pkg import model
-    print("Strict sizing (the smallest leg with P_buc >= k_saf * max(k_loa m_b g, F + m_l g), "
-          "k_saf = 1) beside the paper's, from the design library:")
+    print("Strict sizing (the smallest leg whose P_buc covers k_saf = 1 times the design, stroke "
+          "and braked landing loads) beside the paper's, from the design library:")
     for l in LEG_LENGTHS:
         paper = model.solve_design(l, jump_rate=0.92, mass_rate=1.9)[0]
         strict = model.solve_design(l, jump_rate=0.92, mass_rate=1.9, sizing="strict")[0]
         print(f"  l = {l:g} m: " + "; ".join(
             f"{design.sizing} M {float(design.M):.4g} kg, d {float(design.d):.4g} m, "
             f"F {float(design.F):.4g} N, margins design {float(design.margin_design):.3g} "
-            f"stroke {float(design.margin_stroke):.3g}" for design in (paper, strict)))
-    print("  (here the design load binds: the paper's leg already holds in the push; the landing "
-          "load, not yet sized for, is what breaks it)")
+            f"stroke {float(design.margin_stroke):.3g} landing "
+            f"{float(design.margin_landing):.3g}" for design in (paper, strict)))
+    print("  (the landing binds: on rigid ground a leg that survives it is 7-22 times thicker; "
+          "the robot keeps its J^ and F^ and grows)")
     from jump_sim_pkg.sweep import summary
     from jump_sim_pkg.sweep_figures import write_figure
     path, fig_rows = write_figure(5, FIGURE_DIR)

@@ -134,16 +134,18 @@ class TimeScales:
 
 
 def solref_for(effective_mass: float, stiffness: float, damping_ratio: float) -> list[float]:
-    """MuJoCo solref (time constant, damping ratio) giving the force stiffness K on a mass.
+    """MuJoCo solref (time constant, damping ratio) giving a spring of force stiffness K and
+    damping ratio zeta on a mass m.
 
-    MuJoCo's soft constraints are mass-normalised: solref (tau, zeta) gives the acceleration
-    stiffness k = 1/(d tau zeta)^2 and damping b = 2/(d tau) (d = the impedance), which act
+    MuJoCo's soft constraints are mass-normalised: solref (tau, zeta_m) gives the acceleration
+    stiffness k = 1/(d tau zeta_m)^2 and damping b = 2/(d tau) (d = the impedance), which act
     on the effective mass m behind the constraint scaled once more by d: force stiffness
-    m d k = m / (d tau^2 zeta^2) and damping m d b, a damping ratio of zeta sqrt(d). So
-    tau = sqrt(m / (d K)) / zeta keeps the stiffness K whatever the damping ratio.
+    m d k = m / (d tau^2 zeta_m^2) and damping m d b, a damping ratio of zeta_m sqrt(d). So
+    zeta_m = zeta / sqrt(d) and tau = sqrt(m / K) / zeta give exactly K and zeta.
     """
-    tau = math.sqrt(effective_mass / (CONSTRAINT_IMPEDANCE * stiffness)) / damping_ratio
-    return [tau, damping_ratio]
+    mujoco_ratio = damping_ratio / math.sqrt(CONSTRAINT_IMPEDANCE)
+    tau = math.sqrt(effective_mass / stiffness) / damping_ratio
+    return [tau, mujoco_ratio]
 
 
 def build_model(robot: RobotSpec, force_scale: float, timestep: float,

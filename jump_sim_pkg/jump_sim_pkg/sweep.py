@@ -192,7 +192,7 @@ def _unliftable(point: DesignPoint, settings: SweepSettings) -> Optional[model.D
                                               point.leg_length, settings.constants)
     finite = all(math.isfinite(value) for key, value in design.scalar().items()
                  if key not in ("v_acc", "v_jum", "h_max", "t_acc", "power_peak",
-                                "specific_power"))  # NaN where it cannot lift: by definition
+                                "specific_power", "P_land", "margin_landing"))  # NaN where it cannot lift: by definition
     return design if finite and float(design.rho_act) > 0.0 and design.J_hat <= 0.0 else None
 
 
@@ -356,7 +356,7 @@ def _columns() -> tuple[Column, ...]:
               for name in GRID_FIELDS]
     design = [Column(q.key, q.unit, "design", q.key) for q in quantities.DESIGN
               if q.key in ("m_hat", "M", "d", "F", "F_hat", "P_buc", "P_str",
-                           "margin_stroke")]
+                           "margin_stroke", "P_land", "margin_landing")]
     checked = []
     for name, predicted, unit in (("h_max", "h_max", "m"), ("jump_rate", "J_hat", "-"),
                                   ("v_liftoff", "v_jum", "m/s"), ("e_los", "e_los", "-")):

@@ -11,7 +11,7 @@ from numpy.testing import assert_allclose
 
 from jump_design_pkg import model
 from jump_sim_pkg.jump import (JumpSimulation, Landing, Phase, SimConfig, Status, run_jump)
-from jump_sim_pkg.robot import CONSTRAINT_IMPEDANCE, RobotSpec
+from jump_sim_pkg.robot import RobotSpec
 
 
 robot_of = RobotSpec.of_design
@@ -69,9 +69,9 @@ def test_leg_load_during_the_stroke_is_force_plus_leg_weight():
 @pytest.mark.parametrize("landing", [Landing.LOCKED, Landing.BRAKE])
 def test_landing_load_is_the_damped_contact_struck_by_the_landing_mass(landing):
     # A critically damped contact of stiffness K struck by mass m at speed v: its damper takes
-    # the whole speed at first contact, 2 zeta_eff v sqrt(K m), the peak, with MuJoCo's damping
-    # ratio zeta_eff = zeta sqrt(d) (robot.solref_for). Locked: the whole robot strikes; brake:
-    # the leg strikes and the braked body follows it with at most F.
+    # the whole speed at first contact, 2 zeta v sqrt(K m), the peak (zeta = 1, exactly as
+    # MuJoCo is set, robot.solref_for). Locked: the whole robot strikes; brake: the leg
+    # strikes and the braked body follows it with at most F.
     design = designed(1.0)
     robot = robot_of(design)
     mass = float(design.M if landing == Landing.LOCKED else design.m_l)
@@ -82,8 +82,20 @@ def test_landing_load_is_the_damped_contact_struck_by_the_landing_mass(landing):
         assert out.contact_stiffness == stiffness
         assert out.t_apex < out.t_touchdown < out.t_settled
         v_land = math.sqrt(2.0 * design.constants.g * out.h_max)  # from the apex, in free fall
-        expected = 2.0 * math.sqrt(CONSTRAINT_IMPEDANCE) * v_land * math.sqrt(stiffness * mass)
+        expected = 2.0 * v_land * math.sqrt(stiffness * mass)
         assert abs(out.peak_leg_load_landing / expected - 1.0) < 0.02, (stiffness, expected)
+
+
+@pytest.mark.parametrize("l, m_hat, j_hat", [(0.01, 0.2, 3.0), (0.01, 20.0, 0.05),
+                                             (2.0, 0.2, 0.05), (2.0, 20.0, 3.0),
+                                             (0.1, 1.9, 0.92)])
+def test_the_braked_landing_load_is_the_design_library_s_prediction(l, m_hat, j_hat):
+    # model.Design.P_land, 2 v_jum sqrt(k_leg m_l) + F + m_l g: measured 0.64-0.67 % above it
+    # over l 1 cm-2 m, m^ 0.2-20, J^ 0.05-3 (the design's v_jum, not the measured one)
+    design = model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat)[0]
+    out = run_jump(robot_of(design), SimConfig(landing=Landing.BRAKE, sample_period=0.0))
+    assert out.status == Status.OK, out.message
+    assert abs(out.peak_leg_load_landing / float(design.P_land) - 1.0) < 0.01
 
 
 @pytest.mark.parametrize("landing", [Landing.LOCKED, Landing.BRAKE])
