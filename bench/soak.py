@@ -66,10 +66,16 @@ def main() -> None:
             middle = rss_mib(stack)
             design = client.design(REQUEST).design
 
+            samples = []  # (jumps done, the sim node's RSS [MiB])
+
             def one_jump():
                 result = client.simulate(design, SETTINGS, timeout_sec=60.0)
                 assert result is not None and result.success, client.last_failure
+                if len(samples) == 0 or (len(samples) * args.jumps) // 10 <= jump_count[0]:
+                    samples.append((jump_count[0], rss_mib(stack)["sim_node"]))
+                jump_count[0] += 1
 
+            jump_count = [0]
             jumps = timed(one_jump, args.jumps)
             after = rss_mib(stack)
     print(f"design calls ({args.designs}): first {block_d}: {percentiles(designs[:block_d])}; "
@@ -79,6 +85,8 @@ def main() -> None:
           f"{percentiles(jumps[:block_j])}; last {block_j}: {percentiles(jumps[-block_j:])}; "
           f"p50 ratio last/first "
           f"{statistics.median(jumps[-block_j:]) / statistics.median(jumps[:block_j]):.3f}")
+    print("sim_node RSS [MiB] over the jumps: " + ", ".join(
+        f"{done}: {size:.1f}" for done, size in samples) + f", {args.jumps}: {after['sim_node']:.1f}")
     for name in before:
         print(f"{name}: RSS {before[name]:.1f} MiB before, {middle[name]:.1f} after the designs, "
               f"{after[name]:.1f} after the jumps ({after[name] - before[name]:+.1f} MiB)")

@@ -85,13 +85,26 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
     # /clock: sim time, never backwards, on the default 100 Hz grid
     ticks = [c.clock.sec + 1e-9 * c.clock.nanosec for c in clocks]
     assert_on_grid([t for t in ticks if stamps[0] <= t <= stamps[-1]], 0.01)
+    def ours():
+        return [s for array in diagnostics for s in array.status if s.hardware_id == d.design_id]
+
     deadline = time.monotonic() + 5.0
-    while not diagnostics and time.monotonic() < deadline:
+    while not ours() and time.monotonic() < deadline:
         time.sleep(0.05)
-    assert diagnostics[-1].status[0].hardware_id == d.design_id
-    # the leg passes the jump but not the landing: WARN, with the figures
-    assert diagnostics[-1].status[0].level == DiagnosticStatus.WARN
-    assert any(kv.key == "h_max_rel_error" for kv in diagnostics[-1].status[0].values)
+    # the leg passes the jump but not the landing: WARN, with the figures; said once
+    assert [s.level for s in ours()] == [DiagnosticStatus.WARN]
+    assert any(kv.key == "h_max_rel_error" for kv in ours()[0].values)
+    # and the monitor's summary, every second, jump or no jump, at the last verdict's level
+    time.sleep(2.5)
+    summaries = [(s, array.header.stamp.sec + 1e-9 * array.header.stamp.nanosec)
+                 for array in diagnostics for s in array.status
+                 if s.name == "jump_monitor: summary"]
+    after = [(s, t) for s, t in summaries if f"last: design {d.design_id}" in s.message]
+    assert len(after) >= 2, [s.message for s, _ in summaries]
+    assert all(s.level == DiagnosticStatus.WARN for s, _ in after)
+    assert {kv.key: kv.value for kv in after[-1][0].values}["judged"] == "1"
+    gaps = [b - a for (_, a), (_, b) in zip(summaries, summaries[1:])]
+    assert all(0.5 < gap < 1.5 for gap in gaps), gaps
 
 
 def test_joint_states_at_a_rate_of_their_own(start_stack, stack_client):

@@ -22,6 +22,10 @@ from jump_sim_pkg.convert import result_to_dict, verdict_msg
 from jump_sim_pkg.verdict import Tolerances, judge, leg_fails
 
 KEPT_DESIGNS = 10000  # designs remembered for pairing, oldest forgotten first [-]
+# The monitor's summary status goes out on /diagnostics this often, jump or no jump, so that an
+# aggregator never shows the stack STALE between jumps (diagnostic_updater's default rate).
+DIAGNOSTICS_PERIOD = 1.0  # [s]
+SUMMARY_NAME = "jump_monitor: summary"
 
 
 class MonitorNode(Node):
@@ -52,6 +56,9 @@ class MonitorNode(Node):
         self.create_subscription(JumpState, PHASE_TOPIC, self._on_phase, PHASE_QOS)
         self.create_subscription(JumpResult, RESULT_TOPIC, self._on_result, RESULT_QOS)
         self.create_timer(0.1, self._check_missing)
+        self._counts = collections.Counter()  # judged, passed, failed, missing
+        self._last = (DiagnosticStatus.OK, "no jump judged yet")  # level, what it was
+        self.create_timer(DIAGNOSTICS_PERIOD, self._publish_summary)
         self.get_logger().info(f"checking {RESULT_TOPIC} against {DESIGN_TOPIC}; "
                                f"verdicts on {VERDICT_TOPIC} and /diagnostics")
 
@@ -143,11 +150,30 @@ class MonitorNode(Node):
                                   message=verdict.reason[:200], hardware_id=design_id,
                                   values=figures)
         self._diag_pub.publish(DiagnosticArray(header=verdict.header, status=[status]))
+        self._counts["judged"] += 1
+        self._counts["passed" if verdict.passed else
+                     "missing" if verdict.missing else "failed"] += 1
+        self._last = (level, f"last: design {design_id}: {verdict.reason[:150]}")
         # one call site per severity: rclpy refuses a call site that changes severity
         if verdict.passed:
             self.get_logger().info(f"design {design_id}: {verdict.reason}")
         else:
             self.get_logger().warning(f"design {design_id}: {verdict.reason}")
+
+
+    def _publish_summary(self) -> None:
+        """The summary status: the level of the last verdict, how many were judged, how many
+        runs are awaited now."""
+        level, last = self._last
+        counts = {name: self._counts[name] for name in ("judged", "passed", "failed", "missing")}
+        counts["awaited"] = len(self._deadlines)
+        message = ", ".join(f"{value} {name}" for name, value in counts.items()) + f"; {last}"
+        status = DiagnosticStatus(level=level, name=SUMMARY_NAME, message=message[:200],
+                                  hardware_id=self.get_name(),
+                                  values=[KeyValue(key=k, value=str(v)) for k, v in counts.items()])
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self.get_clock().now().to_msg()
+        self._diag_pub.publish(array)
 
 
 def main(args=None) -> None:
