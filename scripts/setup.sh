@@ -7,6 +7,15 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 VENV="$ROOT/.venv"
 PYTHON="${PYTHON:-python3}"
+SOURCES=(jump_msgs_defs jump_design_pkg jump_sim_pkg)
+
+# Fast path for every ./jumpctl call: set up before, and no source file, requirement or mend
+# touched since the build's stamp (an mtime check, some 10 ms; the stages below hash contents).
+if [ -f "$VENV/.jump-stamp" ] && [ -f "$ROOT/install/.jump-stamp" ] \
+    && [ -z "$(find requirements.txt scripts/mend_ros_wheels.py "${SOURCES[@]}" \
+                 -newer "$ROOT/install/.jump-stamp" -not -path '*/__pycache__*' -print -quit)" ]; then
+  exit 0
+fi
 
 # System packages: what a fresh Debian or Ubuntu machine lacks for the steps below. Installed
 # with apt-get when this runs as root or may sudo without a password; otherwise setup stops
@@ -63,7 +72,7 @@ if [ "$(cat "$VENV/.jump-stamp" 2>/dev/null)" != "$req_hash" ]; then
   echo "$req_hash" > "$VENV/.jump-stamp"
 fi
 
-src_hash=$( (echo "$req_hash"; find jump_msgs_defs jump_design_pkg jump_sim_pkg -type f \
+src_hash=$( (echo "$req_hash"; find "${SOURCES[@]}" -type f \
   -not -path '*/__pycache__/*' -not -name '*.pyc' | LC_ALL=C sort | xargs sha256sum) | sha256sum | cut -c1-16)
 if [ "$(cat "$ROOT/install/.jump-stamp" 2>/dev/null)" != "$src_hash" ]; then
   echo "setup: colcon build of jump_msgs_defs, jump_design_pkg, jump_sim_pkg (first time about" \
@@ -83,3 +92,4 @@ if [ "$(cat "$ROOT/install/.jump-stamp" 2>/dev/null)" != "$src_hash" ]; then
   )
   echo "$src_hash" > "$ROOT/install/.jump-stamp"
 fi
+touch "$ROOT/install/.jump-stamp"  # contents checked: the fast path above holds from now

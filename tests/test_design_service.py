@@ -152,6 +152,25 @@ def test_an_overloaded_leg_is_flagged_and_strict_sizing_holds_it(design_client):
     assert not unknown.success and "sizing" in unknown.message
 
 
+@pytest.mark.parametrize("args", [
+    ("--jump-rate", "0.92", "--leg-length", "0.1", "--mass-rate", "1.9"),
+    ("--jump-rate", "3", "--leg-length", "0.01", "--mass-rate", "0.2", "--sizing", "strict",
+     "--set", "k_saf=1.2", "--set", "E=6.9e10"),
+    ("--force-mass-rate", "6.44", "--leg-length", "1"),
+])
+def test_jumpctl_design_in_process_gives_the_service_s_numbers(start_stack, args):
+    start_stack(nodes=("design_node",))
+    here = run_jumpctl("design", *args, "--json")
+    there = run_jumpctl("design", *args, "--json", "--service")
+    assert here.returncode == 0 and there.returncode == 0, (here.stderr, there.stderr)
+    mine, theirs = json.loads(here.stdout), json.loads(there.stdout)
+    assert mine.pop("design_id") != theirs.pop("design_id")
+    assert mine == theirs
+    refused = run_jumpctl("design", "--jump-rate", "0.92", "--leg-length", "0.1",
+                          "--mass-rate", "40")
+    assert refused.returncode == 2 and "mass_rate" in refused.stderr, refused.stderr
+
+
 def test_parameters_are_validated_when_set_at_run_time(design_client):
     from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
     from rcl_interfaces.srv import SetParameters

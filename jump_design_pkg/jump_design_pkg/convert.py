@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import uuid
 
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import DesignConstants
@@ -25,6 +26,25 @@ def constants_from_msg(msg: DesignConstants, defaults: model.Constants) -> model
         value = float(getattr(msg, field))
         values[field] = getattr(defaults, field) if value == 0.0 else value
     return model.Constants(**values)
+
+
+def new_design_id() -> str:
+    """A short id, unique across nodes and restarts, that pairs a design with its jump."""
+    return uuid.uuid4().hex[:12]
+
+
+def answer_request(request, defaults: model.Constants) -> tuple[model.Design, int]:
+    """The design a ComputeDesign request asks for, with `defaults` for its 0 constants:
+    (design, objective), or model.DesignError naming the field. What the design node answers,
+    and `jumpctl design` in its own process."""
+    constants = constants_from_msg(request.constants, defaults)
+    if request.sizing >= len(model.SIZINGS):
+        raise model.DesignError("sizing", f"must be one of 0 (paper), 1 (strict), "
+                                f"got {request.sizing}")
+    return model.solve_design(
+        leg_length=request.leg_length, jump_rate=request.jump_rate,
+        mass_rate=request.mass_rate, force_mass_rate=request.force_mass_rate,
+        c=constants, sizing=model.SIZINGS[request.sizing])
 
 
 def fill_design_msg(msg: DesignMsg, design: model.Design, objective: int,

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import collections
 import dataclasses
-import uuid
 
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
@@ -17,11 +16,6 @@ from jump_design_pkg.wire import DESIGN_QOS, DESIGN_SERVICE, DESIGN_TOPIC
 from jump_design_pkg.runtime import run_node
 
 _CONSTANT_UNITS = {q.field: q.unit for q in quantities.CONSTANTS}
-
-
-def new_design_id() -> str:
-    """A short id, unique across nodes and restarts, that pairs a design with its jump."""
-    return uuid.uuid4().hex[:12]
 
 
 class DesignNode(Node):
@@ -73,14 +67,7 @@ class DesignNode(Node):
     def _on_request(self, request: ComputeDesign.Request,
                     response: ComputeDesign.Response) -> ComputeDesign.Response:
         try:
-            constants = convert.constants_from_msg(request.constants, self.constants())
-            if request.sizing >= len(model.SIZINGS):
-                raise model.DesignError("sizing", f"must be one of 0 (paper), 1 (strict), "
-                                        f"got {request.sizing}")
-            design, objective = model.solve_design(
-                leg_length=request.leg_length, jump_rate=request.jump_rate,
-                mass_rate=request.mass_rate, force_mass_rate=request.force_mass_rate,
-                c=constants, sizing=model.SIZINGS[request.sizing])
+            design, objective = convert.answer_request(request, self.constants())
         except model.DesignError as error:
             response.success = False
             response.message = str(error)
@@ -91,7 +78,8 @@ class DesignNode(Node):
             response.message = f"internal error: {type(error).__name__}: {error}"
             self.get_logger().error(response.message)
             return response
-        msg = convert.fill_design_msg(response.design, design, objective, new_design_id())
+        msg = convert.fill_design_msg(response.design, design, objective,
+                                      convert.new_design_id())
         msg.stamp = self.get_clock().now().to_msg()
         response.success = True
         response.message = (f"designed: l = {msg.leg_length:g} m, J = {msg.jump_rate:.6g}, "

@@ -7,8 +7,9 @@
   jumpctl up     [--auto]
   jumpctl plot   [--out DIR]
 
-Every command talks to the running stack over ROS 2; where none answers within a second it
-starts the nodes it needs for the one call. Exit status: 0 success (jump: the verdict passed),
+`design` answers from the design library in this process (`--service`: from the design node).
+The other commands talk to the running stack over ROS 2; where none answers within a few
+seconds they start the nodes they need for the one call. Exit status: 0 success (jump: the verdict passed),
 1 the verdict failed, 2 the input was refused.
 """
 
@@ -132,12 +133,20 @@ def call_design(client, request: ComputeDesign.Request) -> dict:
 
 
 def cmd_design(args) -> int:
-    from jump_design_pkg.client import DesignClient
     request = design_request(args)
-    with DesignClient("jumpctl_design") as client:
-        with stack_for_call(client, ("design_node",), client.wait_for_service):
-            response = call_design(client, request)
-    design = design_convert.design_msg_to_dict(response.design)
+    if args.service:
+        from jump_design_pkg.client import DesignClient
+        with DesignClient("jumpctl_design") as client:
+            with stack_for_call(client, ("design_node",), client.wait_for_service):
+                response = call_design(client, request)
+        design = design_convert.design_msg_to_dict(response.design)
+    else:  # the design library in this process: the answer the service gives with Table II
+        from jump_design_pkg import model
+        try:
+            answer, objective = design_convert.answer_request(request, model.Constants())
+        except model.DesignError as error:
+            raise Refused(str(error)) from None
+        design = quantities.design_report(answer, objective, design_convert.new_design_id())
     print(json.dumps(design, indent=2) if args.json else design_table(design))
     return EXIT_OK
 
@@ -430,8 +439,11 @@ def build_parser() -> argparse.ArgumentParser:
                             "that carries k_saf times the design and stroke loads")
         p.add_argument("--json", action="store_true", help="one JSON object, SI units")
 
-    p = sub.add_parser("design", help="design a robot through the design service")
+    p = sub.add_parser("design", help="design a robot (the design library, in this process)")
     design_args(p)
+    p.add_argument("--service", action="store_true",
+                   help="ask the design node instead (its parameters are the defaults of "
+                        "the constants; one is started for the call if none runs)")
     p.set_defaults(func=cmd_design)
 
     p = sub.add_parser("jump", help="design, simulate and judge one jump")
