@@ -151,6 +151,30 @@ def cmd_design(args) -> int:
     return EXIT_OK
 
 
+def cmd_export(args) -> int:
+    """The designed robot as URDF and/or MJCF files in SI units (the design library, in this
+    process, as `design` answers it)."""
+    if args.urdf is None and args.mjcf is None:
+        raise Refused("export: give --urdf FILE, --mjcf FILE or both")
+    _check_out_file(args.urdf, ".urdf", "--urdf")
+    _check_out_file(args.mjcf, ".xml", "--mjcf")
+    from jump_design_pkg import model
+    try:
+        design, _ = design_convert.answer_request(design_request(args), model.Constants())
+    except model.DesignError as error:
+        raise Refused(str(error)) from None
+    from jump_sim_pkg import export
+    from jump_sim_pkg.robot import RobotSpec
+    robot = RobotSpec.of_design(design)
+    for path, text in ((args.urdf, export.urdf(robot) if args.urdf else ""),
+                       (args.mjcf, export.mjcf(robot) if args.mjcf else "")):
+        if path:
+            with open(path, "w", encoding="utf-8") as out:
+                out.write(text)
+            print(path)
+    return EXIT_OK
+
+
 def jump_report(design: dict, result: JumpResult, verdict) -> dict:
     """The JSON object of `jumpctl jump`: design, sim and verdict."""
     from jump_sim_pkg.convert import result_to_dict
@@ -445,6 +469,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="ask the design node instead (its parameters are the defaults of "
                         "the constants; one is started for the call if none runs)")
     p.set_defaults(func=cmd_design)
+
+    p = sub.add_parser("export", help="the designed robot as URDF and MJCF files, SI units")
+    design_args(p)
+    p.add_argument("--urdf", metavar="FILE.urdf", help="write the robot's URDF here")
+    p.add_argument("--mjcf", metavar="FILE.xml", help="write the sim's MuJoCo model here")
+    p.set_defaults(func=cmd_export)
 
     p = sub.add_parser("jump", help="design, simulate and judge one jump")
     design_args(p)

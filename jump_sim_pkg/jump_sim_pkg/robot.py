@@ -76,6 +76,11 @@ class Scale:
         return cls(length=robot.leg_length, mass=robot.body_mass + robot.leg_mass,
                    time=math.sqrt(robot.leg_length / robot.gravity))
 
+    @classmethod
+    def si(cls) -> "Scale":
+        """Metres, kilograms, seconds: the units of an exported model."""
+        return cls(length=1.0, mass=1.0, time=1.0)
+
     @property
     def velocity(self) -> float:  # [m/s]
         return self.length / self.time
@@ -101,8 +106,10 @@ class ScaledRobot:
     force: float  # force_scale F / (M g)
 
     @classmethod
-    def of(cls, robot: RobotSpec, force_scale: float) -> "ScaledRobot":
-        scale = Scale.of(robot)
+    def of(cls, robot: RobotSpec, force_scale: float,
+           scale: "Scale | None" = None) -> "ScaledRobot":
+        """The robot in the units of `scale` (default: its own, Scale.of)."""
+        scale = Scale.of(robot) if scale is None else scale
         return cls(body_mass=robot.body_mass / scale.mass, leg_mass=robot.leg_mass / scale.mass,
                    stroke=robot.stroke / scale.length,
                    radius=0.5 * robot.leg_diameter / scale.length,
@@ -151,17 +158,30 @@ def solref_for(effective_mass: float, stiffness: float, damping_ratio: float) ->
 def build_model(robot: RobotSpec, force_scale: float, timestep: float,
                 damping_ratio: float = 1.0) -> mujoco.MjModel:
     """Compile the robot's MuJoCo model in scaled units with the given timestep [scaled]."""
+    return build_spec(robot, force_scale, timestep, damping_ratio).compile()
+
+
+def build_spec(robot: RobotSpec, force_scale: float, timestep: float,
+               damping_ratio: float = 1.0, units: "Scale | None" = None) -> mujoco.MjSpec:
+    """The robot's MuJoCo model as an MjSpec, in the robot's scaled units (default) or in
+    `units` (Scale.si() for an export): every length, mass, time and force is divided by its
+    unit, so the physics is the same in any of them."""
     robot.check()
-    r = ScaledRobot.of(robot, force_scale)
+    units = Scale.of(robot) if units is None else units
+    r = ScaledRobot.of(robot, force_scale, units)
     m_b, m_l, l_acc, radius, force = r.body_mass, r.leg_mass, r.stroke, r.radius, r.force
+    length = robot.leg_length / units.length  # the leg, in these units (1 when scaled)
+    gravity = robot.gravity / (units.length / units.time ** 2)
+    inertia_scale = length ** 2  # the (unused) inertias: mass times length squared
     impedance = [CONSTRAINT_IMPEDANCE, CONSTRAINT_IMPEDANCE, 0.001, 0.5, 2.0]
-    contact_solref = solref_for(1.0, r.stiffness, damping_ratio)  # the crouched robot rests on it
+    # the crouched robot, all of it, rests on the ground contact
+    contact_solref = solref_for(m_b + m_l, r.stiffness, damping_ratio)
     stop_solref = solref_for(r.reduced_mass, r.stiffness, damping_ratio)
 
     spec = mujoco.MjSpec()
     spec.modelname = "two_mass_jumper"
     spec.option.timestep = timestep
-    spec.option.gravity = [0.0, 0.0, -1.0]
+    spec.option.gravity = [0.0, 0.0, -gravity]
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
     # CG: at most three constraints (contact, one stop, the lock), where it meets the tolerance
     # with fewer operations than Newton, 8 % less a step here. Over the 36 designs of
@@ -177,34 +197,39 @@ def build_model(robot: RobotSpec, force_scale: float, timestep: float,
     spec.visual.global_.offheight = 720
 
     world = spec.worldbody
-    world.add_geom(name="ground", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[50.0, 50.0, 0.1],
+    world.add_geom(name="ground", type=mujoco.mjtGeom.mjGEOM_PLANE,
+                   size=[50.0 * length, 50.0 * length, 0.1 * length],
                    condim=1, solref=contact_solref, solimp=impedance, rgba=[0.75, 0.8, 0.85, 1])
-    world.add_light(name="sun", pos=[0.0, -2.0, 4.0], dir=[0.0, 0.5, -1.0])
-    world.add_camera(name="side", pos=[0.0, -4.5, 1.6], xyaxes=[1, 0, 0, 0, 0.2, 1])
+    world.add_light(name="sun", pos=[0.0, -2.0 * length, 4.0 * length], dir=[0.0, 0.5, -1.0])
+    world.add_camera(name="side", pos=[0.0, -4.5 * length, 1.6 * length],
+                     xyaxes=[1, 0, 0, 0, 0.2, 1])
 
+    foot = FOOT_RADIUS * length
     leg = world.add_body(name="leg", pos=[0.0, 0.0, 0.0])
     leg.explicitinertial = True
     leg.mass = m_l
-    leg.ipos = [0.0, 0.0, 0.5]
-    leg.inertia = [m_l / 12.0, m_l / 12.0, m_l / 12.0]  # never used: slide joints only
+    leg.ipos = [0.0, 0.0, 0.5 * length]
+    leg.inertia = [m_l * inertia_scale / 12.0] * 3  # never used: slide joints only
     leg.add_joint(name="leg_z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0])
     leg.add_geom(name="foot", type=mujoco.mjtGeom.mjGEOM_SPHERE,
-                 size=[FOOT_RADIUS, 0.0, 0.0], pos=[0.0, 0.0, FOOT_RADIUS], condim=1,
+                 size=[foot, 0.0, 0.0], pos=[0.0, 0.0, foot], condim=1,
                  solref=contact_solref, solimp=impedance, rgba=[0.55, 0.55, 0.6, 1])
     leg.add_geom(name="column", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-                 fromto=[0.0, 0.0, FOOT_RADIUS, 0.0, 0.0, 1.0],
-                 size=[max(radius, COLUMN_DRAWN_RADIUS), 0.0, 0.0], contype=0, conaffinity=0,
-                 rgba=[0.35, 0.6, 1.0, 1])
+                 fromto=[0.0, 0.0, foot, 0.0, 0.0, length],
+                 size=[max(radius, COLUMN_DRAWN_RADIUS * length), 0.0, 0.0], contype=0,
+                 conaffinity=0, rgba=[0.35, 0.6, 1.0, 1])
 
-    body = leg.add_body(name="body", pos=[0.0, 0.0, 1.0 + BODY_HALF_SIZE])
+    box = BODY_HALF_SIZE * length
+    body = leg.add_body(name="body", pos=[0.0, 0.0, length + box])
     body.explicitinertial = True
+    body.ipos = [0.0, 0.0, 0.0]  # set, so that an MJCF export writes the body's inertial
     body.mass = m_b
-    body.inertia = [m_b / 12.0, m_b / 12.0, m_b / 12.0]  # never used: slide joints only
+    body.inertia = [m_b * inertia_scale / 12.0] * 3  # never used: slide joints only
     body.add_joint(name="stroke", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0],
                    range=[0.0, l_acc], limited=mujoco.mjtLimited.mjLIMITED_TRUE,
                    solref_limit=stop_solref, solimp_limit=impedance)
     body.add_geom(name="body_box", type=mujoco.mjtGeom.mjGEOM_BOX,
-                  size=[1.5 * BODY_HALF_SIZE, 1.5 * BODY_HALF_SIZE, BODY_HALF_SIZE],
+                  size=[1.5 * box, 1.5 * box, box],
                   contype=0, conaffinity=0, rgba=[0.85, 0.35, 0.2, 1])
 
     spec.add_actuator(name="push", target="stroke", trntype=mujoco.mjtTrn.mjTRN_JOINT,
@@ -225,4 +250,4 @@ def build_model(robot: RobotSpec, force_scale: float, timestep: float,
     # it rests on the ground under a constant load; its data[0] is set when switched on.
     spec.add_equality(name="hold", type=mujoco.mjtEq.mjEQ_JOINT, name1="leg_z", active=False,
                       solref=contact_solref, solimp=HOLD_IMPEDANCE)
-    return spec.compile()
+    return spec
