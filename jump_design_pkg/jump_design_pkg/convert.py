@@ -38,13 +38,10 @@ def answer_request(request, defaults: model.Constants) -> tuple[model.Design, in
     (design, objective), or model.DesignError naming the field. What the design node answers,
     and `jumpctl design` in its own process."""
     constants = constants_from_msg(request.constants, defaults)
-    if request.sizing >= len(model.SIZINGS):
-        raise model.DesignError("sizing", f"must be one of 0 (paper), 1 (strict), "
-                                f"got {request.sizing}")
     return model.solve_design(
         leg_length=request.leg_length, jump_rate=request.jump_rate,
         mass_rate=request.mass_rate, force_mass_rate=request.force_mass_rate,
-        c=constants, sizing=model.SIZINGS[request.sizing])
+        c=constants, sizing=model.sizing_name(request.sizing))
 
 
 def fill_design_msg(msg: DesignMsg, design: model.Design, objective: int,

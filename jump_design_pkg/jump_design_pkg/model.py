@@ -352,16 +352,18 @@ def design_for_force_mass_rate(f_hat: ArrayLike, m_hat: ArrayLike, l: ArrayLike,
 
 def strictly_sized(make: Callable[[float], Design]) -> Design:
     """The design make(d_scale) with the smallest leg whose P_buc covers k_saf times its
-    design load, its stroke load and its braked landing load: a fixed point in d, as d changes the masses, F and every
-    load. P_buc grows as d^4 and each load as d^a, 0 <= a <= 2 (a = 2 when F follows the
-    masses, less when F is fixed), so the step d <- d (k_saf max load / P_buc)^(1/3) shrinks
-    the error of log d by a factor (a - 1)/3, at least 3; it stops when d moves by less than
+    design load, its stroke load and its braked landing load: a fixed point in d, as d
+    changes the masses, F and every load. P_buc grows as d^4 and, with F following the masses
+    (J^ or F^ given), each load as d^2, so the step d <- d (k_saf max load / P_buc)^(1/3)
+    shrinks the error of log d by 3 each time (a foot's stiffness would make the loads grow
+    more slowly, which the same step also brings in); it stops when d moves by less than
     STRICT_TOLERANCE. Raises DesignError where it does not settle."""
     scale, design = 1.0, make(1.0)
     for _ in range(STRICT_MAX_ITERATIONS):
-        need = design.constants.k_saf * max(float(design.P), float(design.P_str),
-                                            float(design.P_land))
-        step = (need / float(design.P_buc)) ** (1.0 / 3.0)
+        loads = (float(design.P), float(design.P_str), float(design.P_land))
+        if not all(math.isfinite(load) for load in loads):
+            break  # no lift-off, no landing load: nothing to size for
+        step = (design.constants.k_saf * max(loads) / float(design.P_buc)) ** (1.0 / 3.0)
         if not (math.isfinite(step) and step > 0.0):
             break
         scale *= step
@@ -370,6 +372,22 @@ def strictly_sized(make: Callable[[float], Design]) -> Design:
             return dataclasses.replace(design, sizing="strict")
     raise DesignError("sizing", "strict: no leg diameter covers the loads (the fixed point "
                       f"in d did not settle in {STRICT_MAX_ITERATIONS} steps)")
+
+
+def sizing_name(index: int) -> str:
+    """The SIZINGS name of a message's sizing field (ComputeDesign.Request.SIZING_*)."""
+    if not 0 <= index < len(SIZINGS):
+        raise DesignError("sizing", "must be one of " + ", ".join(
+            f"{i} ({name})" for i, name in enumerate(SIZINGS)) + f", got {index}")
+    return SIZINGS[index]
+
+
+def is_strictly_sized(design: Design) -> bool:
+    """Whether a scalar design's leg is the strict one: its smallest margin is k_saf, to the
+    strict sizing's tolerance."""
+    margins = (design.margin_design, design.margin_stroke, design.margin_landing)
+    smallest = min(float(margin) for margin in margins)
+    return abs(smallest / design.constants.k_saf - 1.0) <= MARGIN_ROUNDING
 
 
 def limits_broken(design: Design) -> list[str]:
@@ -445,13 +463,13 @@ def solve_design(leg_length: float, jump_rate: float = 0.0, mass_rate: float = 0
         if objective == 2:
             mass_rate = _cached_optimum(2, force_mass_rate, c.k_act)
         design = design_for_force_mass_rate(force_mass_rate, mass_rate, leg_length, c)
-        if sizing == "strict":
-            design = strictly_sized(lambda k: design_for_force_mass_rate(
-                force_mass_rate, mass_rate, leg_length, c, k))
         if not float(design.J_hat) > 0.0:
             raise DesignError("force_mass_rate", (
                 f"F_hat = {force_mass_rate:g} cannot lift the body at m_hat = {mass_rate:.6g}: "
                 f"needs F (m_hat+1) > m_hat M g (J would be {float(design.J_hat):.4g})"))
+        if sizing == "strict":
+            design = strictly_sized(lambda k: design_for_force_mass_rate(
+                force_mass_rate, mass_rate, leg_length, c, k))
     check_feasible(design)
     return design, objective
 

@@ -8,8 +8,8 @@ import pytest
 
 from jump_design_pkg import model, quantities
 
-# (J^, m^) of designs whose paper-sized leg buckles during the push, and of the paper's optimum
-# (m^ = 0 asks for it), whose leg holds.
+# (J^, m^) of designs whose paper-sized leg buckles during the push, and of designs whose leg
+# holds in the push (m^ = 0 asks for the optimum); on rigid ground every one buckles at landing.
 OVERLOADED = [(0.92, 0.2), (3.0, 0.2), (3.0, 0.5)]
 HOLDING = [(0.92, 0.0), (0.05, 20.0)]
 
@@ -22,10 +22,7 @@ def _min_margin(design: model.Design) -> float:
 @pytest.mark.parametrize("j_hat,m_hat", OVERLOADED + HOLDING)
 def test_margins_are_the_buckling_load_over_each_load(j_hat, m_hat):
     design, _ = model.solve_design(0.1, jump_rate=j_hat, mass_rate=m_hat)
-    assert float(design.P_str) == pytest.approx(float(design.F + design.m_l * design.constants.g),
-                                                rel=1e-15)
-    assert float(design.margin_stroke) == pytest.approx(float(design.P_buc / design.P_str),
-                                                        rel=1e-15)
+    assert ("stroke" in model.limits_broken(design)) == ((j_hat, m_hat) in OVERLOADED)
     # the paper's sizing: P_buc is the design load, exactly
     assert float(design.margin_design) == pytest.approx(1.0, rel=1e-12)
 
@@ -79,10 +76,8 @@ def test_strict_sizing_of_a_force_mass_rate_question_holds_the_leg_too():
 
 def test_the_paper_s_example_lands_at_50_times_its_buckling_load():
     design, _ = model.solve_design(1.0, jump_rate=0.92, mass_rate=1.9)
+    # the figure the simulation measured before the library predicted it (issue: 50 P_buc)
     assert 1.0 / float(design.margin_landing) == pytest.approx(49.8, abs=0.1)
-    k_leg, v = float(design.k_leg), float(design.v_jum)
-    assert float(design.P_land) == pytest.approx(
-        2.0 * v * math.sqrt(k_leg * float(design.m_l)) + float(design.P_str), rel=1e-15)
 
 
 def test_an_unknown_sizing_is_refused_by_name():

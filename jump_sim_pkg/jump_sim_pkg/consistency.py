@@ -34,12 +34,12 @@ def rederived(design: dict) -> tuple[dict, list[str]]:
         return {}, ["sizing"]
     try:
         constants = _constants(design)
-
-        def robot(d_scale: float) -> model.Design:
-            return model.design_from_force(float(design["F"]), float(design["m_hat"]),
-                                           float(design["l"]), constants, d_scale)
-
-        fresh = (robot(1.0) if sizing == "paper" else model.strictly_sized(robot)).scalar()
+        m_hat, l = float(design["m_hat"]), float(design["l"])
+        # paper: eq. (13)'s leg; strict: the leg it carries, checked to be the strict one below
+        d_scale = (1.0 if sizing == "paper"
+                   else float(design["d"]) / float(model.leg_diameter(m_hat, l, constants)))
+        robot = model.design_from_force(float(design["F"]), m_hat, l, constants, d_scale)
+        fresh = robot.scalar()
     except (ArithmeticError, ValueError, KeyError) as error:
         return {}, [f"design ({type(error).__name__}: {error})"]
     fields = {q.key: q.field for q in quantities.DESIGN}
@@ -51,6 +51,8 @@ def rederived(design: dict) -> tuple[dict, list[str]]:
         if not (math.isfinite(given) and math.isfinite(value)
                 and abs(given - value) <= AGREEMENT * max(abs(value), 1e-300)):
             wrong.append(fields[key])
+    if sizing == "strict" and not wrong and not model.is_strictly_sized(robot):
+        wrong.append("leg_diameter")  # self-consistent, but not the strict leg
     return {**design, **fresh}, wrong
 
 

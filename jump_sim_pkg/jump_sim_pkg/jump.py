@@ -16,7 +16,7 @@ import mujoco
 from jump_sim_pkg.outcome import (JumpOutcome, Landing, Phase, Sample, SimConfig,  # noqa: F401
                                   Status)
 from jump_sim_pkg.robot import (RobotSpec, Scale, ScaledRobot, TimeScales, build_model,
-                                solref_for)
+                                contact_solref)
 
 # Timestep policy: steps per end-stop time constant (MuJoCo needs >= 2), per stroke, per
 # sqrt(l/g). The stop is the fastest thing in the robot; the stroke sets the accuracy of v_acc.
@@ -228,8 +228,8 @@ class JumpSimulation:
 
     def set_contact_mass(self, effective_mass: float) -> None:
         """Re-tune the ground contact so it has stiffness K on the mass that strikes it."""
-        solref = solref_for(effective_mass, self.contact_stiffness / self.scale.stiffness,
-                            self.config.damping_ratio)
+        solref = contact_solref(effective_mass, self.contact_stiffness / self.scale.stiffness,
+                                self.config.damping_ratio)
         self.model.geom_solref[self._foot] = solref
         self.model.geom_solref[self._ground] = solref
 

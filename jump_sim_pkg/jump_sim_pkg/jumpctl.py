@@ -1,14 +1,18 @@
 """jumpctl: the robot designer's command line into the jump stack.
 
-  jumpctl design --jump-rate J --leg-length L [--mass-rate M] [--set NAME=VALUE ...] [--json]
-  jumpctl jump   --jump-rate J --leg-length L [--mass-rate M] [--force-scale S] [--json]
+  jumpctl design --jump-rate J --leg-length L [--mass-rate M] [--set NAME=VALUE ...]
+                 [--sizing paper|strict] [--json] [--service]
+  jumpctl export --jump-rate J --leg-length L [--mass-rate M] [--urdf FILE] [--mjcf FILE]
+  jumpctl jump   --jump-rate J --leg-length L [--mass-rate M] [--force-scale S] [--strict]
+                 [--json]
   jumpctl sweep  --jump-rate V --leg-length V [--mass-rate V] [--workers N] [--out FILE.csv]
   jumpctl sweep  --figure 5|8 [--out DIR]
   jumpctl up     [--auto]
   jumpctl plot   [--out DIR]
 
-`design` answers from the design library in this process (`--service`: from the design node).
-The other commands talk to the running stack over ROS 2; where none answers within a few
+`design` and `export` answer from the design library in this process (`design --service`: from
+the design node); `sweep` runs the sweep library (a local Dask cluster, or --scheduler). `jump`
+talks to the running stack over ROS 2; where none answers within a few
 seconds they start the nodes they need for the one call. Exit status: 0 success (jump: the verdict passed),
 1 the verdict failed, 2 the input was refused.
 """
@@ -166,8 +170,12 @@ def cmd_export(args) -> int:
     from jump_sim_pkg import export
     from jump_sim_pkg.robot import RobotSpec
     robot = RobotSpec.of_design(design)
-    for path, text in ((args.urdf, export.urdf(robot) if args.urdf else ""),
-                       (args.mjcf, export.mjcf(robot) if args.mjcf else "")):
+    try:
+        texts = {args.urdf: export.urdf(robot) if args.urdf else "",
+                 args.mjcf: export.mjcf(robot) if args.mjcf else ""}
+    except ValueError as error:  # a robot the sim cannot build (RobotSpec.check, timestep)
+        raise Refused(f"export: {error}") from None
+    for path, text in texts.items():
         if path:
             with open(path, "w", encoding="utf-8") as out:
                 out.write(text)
@@ -460,7 +468,7 @@ def build_parser() -> argparse.ArgumentParser:
                             + " ".join(_CONSTANT_FIELDS))
         p.add_argument("--sizing", choices=SIZINGS, default="paper",
                        help="leg diameter: paper, eq. (13) (default), or strict: the smallest "
-                            "that carries k_saf times the design and stroke loads")
+                            "that carries k_saf times the design, stroke and landing loads")
         p.add_argument("--json", action="store_true", help="one JSON object, SI units")
 
     p = sub.add_parser("design", help="design a robot (the design library, in this process)")

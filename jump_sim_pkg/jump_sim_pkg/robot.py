@@ -140,19 +140,37 @@ class TimeScales:
                    contact=math.sqrt(1.0 / r.stiffness), stroke=stroke, fall=1.0)
 
 
-def solref_for(effective_mass: float, stiffness: float, damping_ratio: float) -> list[float]:
+# MuJoCo blends a soft constraint with the free motion by the impedance d only where its
+# estimate of the constraint's inverse mass is exact. For a contact it uses the body's
+# translational inverse mass averaged over three axes, a third of the true one for a body that
+# moves only along z; the blend is then 3d/(2d + 1), and the spring and damper act stronger by
+# q = 3/(2d + 1) (with d = 0.99: 0.67 % on the spring, 0.34 % on the damping ratio). Joint
+# limits and equalities on a joint use the joint's own inverse mass: q = 1.
+CONTACT_MASS_RATIO = 3.0 / (2.0 * CONSTRAINT_IMPEDANCE + 1.0)  # [-]
+
+
+def contact_solref(effective_mass: float, stiffness: float, damping_ratio: float) -> list[float]:
+    """solref_for() of a ground contact (see CONTACT_MASS_RATIO)."""
+    return solref_for(effective_mass, stiffness, damping_ratio, CONTACT_MASS_RATIO)
+
+
+def solref_for(effective_mass: float, stiffness: float, damping_ratio: float,
+               mass_ratio: float = 1.0) -> list[float]:
     """MuJoCo solref (time constant, damping ratio) giving a spring of force stiffness K and
     damping ratio zeta on a mass m.
 
-    MuJoCo's soft constraints are mass-normalised: solref (tau, zeta_m) gives the acceleration
-    stiffness k = 1/(d tau zeta_m)^2 and damping b = 2/(d tau) (d = the impedance), which act
-    on the effective mass m behind the constraint scaled once more by d: force stiffness
-    m d k = m / (d tau^2 zeta_m^2) and damping m d b, a damping ratio of zeta_m sqrt(d). So
-    zeta_m = zeta / sqrt(d) and tau = sqrt(m / K) / zeta give exactly K and zeta.
+    MuJoCo's soft constraints are mass-normalised: solref (tau, zeta) gives the constraint rows
+    K = 1/(d tau zeta)^2 and B = 2/(d tau) (d = the impedance, constant here) and the reference
+    acceleration -B v - K d r; blended with the free motion by d, the constrained motion is a
+    spring of stiffness m/(tau zeta)^2 with damping ratio zeta on the effective mass m behind
+    the constraint (test_jump_core measures both to 0.1 %). So tau = sqrt(m / K) / zeta; where
+    MuJoCo's blend is q times stronger (mass_ratio, CONTACT_MASS_RATIO), the spring is q times
+    stiffer and the ratio sqrt(q) times higher, undone by tau = q sqrt(m / K) / zeta and
+    zeta / sqrt(q).
     """
-    mujoco_ratio = damping_ratio / math.sqrt(CONSTRAINT_IMPEDANCE)
-    tau = math.sqrt(effective_mass / stiffness) / damping_ratio
-    return [tau, mujoco_ratio]
+    q = mass_ratio
+    return [q * math.sqrt(effective_mass / stiffness) / damping_ratio,
+            damping_ratio / math.sqrt(q)]
 
 
 def build_model(robot: RobotSpec, force_scale: float, timestep: float,
@@ -175,7 +193,7 @@ def build_spec(robot: RobotSpec, force_scale: float, timestep: float,
     inertia_scale = length ** 2  # the (unused) inertias: mass times length squared
     impedance = [CONSTRAINT_IMPEDANCE, CONSTRAINT_IMPEDANCE, 0.001, 0.5, 2.0]
     # the crouched robot, all of it, rests on the ground contact
-    contact_solref = solref_for(m_b + m_l, r.stiffness, damping_ratio)
+    ground_solref = contact_solref(m_b + m_l, r.stiffness, damping_ratio)
     stop_solref = solref_for(r.reduced_mass, r.stiffness, damping_ratio)
 
     spec = mujoco.MjSpec()
@@ -199,7 +217,7 @@ def build_spec(robot: RobotSpec, force_scale: float, timestep: float,
     world = spec.worldbody
     world.add_geom(name="ground", type=mujoco.mjtGeom.mjGEOM_PLANE,
                    size=[50.0 * length, 50.0 * length, 0.1 * length],
-                   condim=1, solref=contact_solref, solimp=impedance, rgba=[0.75, 0.8, 0.85, 1])
+                   condim=1, solref=ground_solref, solimp=impedance, rgba=[0.75, 0.8, 0.85, 1])
     world.add_light(name="sun", pos=[0.0, -2.0 * length, 4.0 * length], dir=[0.0, 0.5, -1.0])
     world.add_camera(name="side", pos=[0.0, -4.5 * length, 1.6 * length],
                      xyaxes=[1, 0, 0, 0, 0.2, 1])
@@ -213,7 +231,7 @@ def build_spec(robot: RobotSpec, force_scale: float, timestep: float,
     leg.add_joint(name="leg_z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0])
     leg.add_geom(name="foot", type=mujoco.mjtGeom.mjGEOM_SPHERE,
                  size=[foot, 0.0, 0.0], pos=[0.0, 0.0, foot], condim=1,
-                 solref=contact_solref, solimp=impedance, rgba=[0.55, 0.55, 0.6, 1])
+                 solref=ground_solref, solimp=impedance, rgba=[0.55, 0.55, 0.6, 1])
     leg.add_geom(name="column", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
                  fromto=[0.0, 0.0, foot, 0.0, 0.0, length],
                  size=[max(radius, COLUMN_DRAWN_RADIUS * length), 0.0, 0.0], contype=0,
@@ -249,5 +267,5 @@ def build_spec(robot: RobotSpec, force_scale: float, timestep: float,
     # Holds the leg where it stands during the middle of the stroke (jump._Runner.stroke), when
     # it rests on the ground under a constant load; its data[0] is set when switched on.
     spec.add_equality(name="hold", type=mujoco.mjtEq.mjEQ_JOINT, name1="leg_z", active=False,
-                      solref=contact_solref, solimp=HOLD_IMPEDANCE)
+                      solref=ground_solref, solimp=HOLD_IMPEDANCE)
     return spec

@@ -44,9 +44,9 @@ JOINT_NAMES = ("leg_z", "stroke")  # the MuJoCo joints, in /joint_states order
 # client after them; kept 10 s, 9.9 ms; kept 5 s, 6.9 ms throughout). Clients ask for the
 # result as soon as the goal is accepted; every result is also kept on RESULT_TOPIC.
 RESULT_KEPT_FOR = 5.0  # [s]
-# Runs waiting for the one MuJoCo worker beyond which a new goal is refused (the client says
+# Open goals (accepted, not yet answered) beyond which a new goal is refused (the client says
 # so), rather than queued without bound: at about 40 ms a run, some 20 s of work.
-MAX_QUEUED_RUNS = 500  # [runs]
+MAX_QUEUED_RUNS = 500  # [goals]
 # State samples held and published together when a run is not paced (real_time_factor 0),
 # see _StatePublisher: 16 ms of sim time at 1 kHz, under 1 ms of wall time. Paced, each
 # sample goes out at once.
@@ -229,6 +229,7 @@ class SimNode(Node):
         self._sim_clock = 0.0  # [s] sim time of all finished runs, so /clock never goes back
 
         self._runs: "queue.Queue[Optional[_Run]]" = queue.Queue()
+        self._goals_open = 0  # accepted goals whose _execute has not returned
         # wakes the executor when a run is over, so the goal awaiting it resumes
         self._run_over = self.create_guard_condition(lambda: None)
         self._worker = threading.Thread(target=self._work, name="mujoco_runs", daemon=True)
@@ -335,9 +336,12 @@ class SimNode(Node):
         return result
 
     def _on_goal(self, _goal) -> GoalResponse:
-        if self._runs.qsize() >= MAX_QUEUED_RUNS:
-            self.get_logger().warning(f"goal refused: {MAX_QUEUED_RUNS} runs already queued")
+        # counted from acceptance to the end of _execute (both on the one executor thread), so
+        # that a burst accepted before its runs are queued counts too
+        if self._goals_open >= MAX_QUEUED_RUNS:
+            self.get_logger().warning(f"goal refused: {MAX_QUEUED_RUNS} goals already open")
             return GoalResponse.REJECT
+        self._goals_open += 1
         return GoalResponse.ACCEPT
 
     async def _execute(self, goal_handle) -> SimulateJump.Result:
@@ -347,7 +351,10 @@ class SimNode(Node):
         done = Future()
         self._runs.put(_Run(goal_handle.request.design, goal_handle.request.settings, feedback,
                             lambda: goal_handle.is_cancel_requested, done))
-        result = await done
+        try:
+            result = await done
+        finally:
+            self._goals_open -= 1
         if result.status == Status.CANCELLED and goal_handle.is_cancel_requested:
             goal_handle.canceled()
         elif result.status == Status.OK:

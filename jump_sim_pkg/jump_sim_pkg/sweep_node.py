@@ -83,11 +83,13 @@ class SweepNode(Node):
             max_sim_time=s.max_sim_time,
             landing=(Landing(s.landing_mode) if s.landing_mode != SimSettings.LANDING_DEFAULT
                      else sweep.DEFAULT_CONFIG.landing))
-        if goal.sizing >= len(model.SIZINGS):
-            raise sweep.GridError("sizing", f"unknown value {goal.sizing}")
+        try:
+            sizing = model.sizing_name(goal.sizing)
+        except model.DesignError as error:
+            raise sweep.GridError(error.field, error.reason) from None
         settings = sweep.SweepSettings(
             constants=constants_from_msg(goal.constants, model.Constants()), config=config,
-            id_prefix=id_prefix, sizing=model.SIZINGS[goal.sizing])
+            id_prefix=id_prefix, sizing=sizing)
         settings.check()
         workers = goal.workers or self.get_parameter("workers").value or None
         if workers is not None and workers > sweep.MAX_WORKERS:

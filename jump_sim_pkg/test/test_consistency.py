@@ -37,10 +37,15 @@ def test_a_self_contradicting_design_is_named(key, value, field):
     assert field in reason, reason
 
 
-def test_a_strictly_sized_design_agrees_with_itself_and_not_when_called_paper():
-    design, objective = model.solve_design(0.01, jump_rate=3.0, mass_rate=0.2, sizing="strict")
+@pytest.mark.parametrize("l, j_hat, m_hat", [(0.01, 3.0, 0.2), (1.0, 0.05, 20.0)])
+def test_a_strictly_sized_design_agrees_with_itself_and_not_when_called_paper(l, j_hat, m_hat):
+    design, objective = model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat, sizing="strict")
     strict = quantities.design_report(design, objective, "x")
     assert consistency.check(strict)[1] == ""
+    paper = quantities.design_report(model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat)[0],
+                                     objective, "x")
+    _, reason = consistency.check({**paper, "sizing": "strict"})  # self-consistent, not strict
+    assert "leg_diameter" in reason, reason
     _, reason = consistency.check({**strict, "sizing": "paper"})
     assert "leg_diameter" in reason, reason  # its leg is not eq. (13)'s
     _, reason = consistency.check({**strict, "sizing": "loose"})

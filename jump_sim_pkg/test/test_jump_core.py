@@ -11,7 +11,8 @@ from numpy.testing import assert_allclose
 
 from jump_design_pkg import model
 from jump_sim_pkg.jump import (JumpSimulation, Landing, Phase, SimConfig, Status, run_jump)
-from jump_sim_pkg.robot import RobotSpec
+from jump_sim_pkg.robot import (CONSTRAINT_IMPEDANCE, CONTACT_MASS_RATIO, RobotSpec,
+                                contact_solref)
 
 
 robot_of = RobotSpec.of_design
@@ -83,19 +84,22 @@ def test_landing_load_is_the_damped_contact_struck_by_the_landing_mass(landing):
         assert out.t_apex < out.t_touchdown < out.t_settled
         v_land = math.sqrt(2.0 * design.constants.g * out.h_max)  # from the apex, in free fall
         expected = 2.0 * v_land * math.sqrt(stiffness * mass)
-        assert abs(out.peak_leg_load_landing / expected - 1.0) < 0.02, (stiffness, expected)
+        # locked, the body strikes through its stop spring, a two-mass impact that this one-mass
+        # figure only approximates (2.4 % here at m^ = 1.9, 20 % at m^ = 20; docs/model.md)
+        tolerance = 0.03 if landing == Landing.LOCKED else 0.01
+        assert abs(out.peak_leg_load_landing / expected - 1.0) < tolerance, (stiffness, expected)
 
 
 @pytest.mark.parametrize("l, m_hat, j_hat", [(0.01, 0.2, 3.0), (0.01, 20.0, 0.05),
                                              (2.0, 0.2, 0.05), (2.0, 20.0, 3.0),
                                              (0.1, 1.9, 0.92)])
 def test_the_braked_landing_load_is_the_design_library_s_prediction(l, m_hat, j_hat):
-    # model.Design.P_land, 2 v_jum sqrt(k_leg m_l) + F + m_l g: measured 0.64-0.67 % above it
+    # model.Design.P_land, 2 v_jum sqrt(k_leg m_l) + F + m_l g: measured within 0.02 % of it
     # over l 1 cm-2 m, m^ 0.2-20, J^ 0.05-3 (the design's v_jum, not the measured one)
     design = model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat)[0]
     out = run_jump(robot_of(design), SimConfig(landing=Landing.BRAKE, sample_period=0.0))
     assert out.status == Status.OK, out.message
-    assert abs(out.peak_leg_load_landing / float(design.P_land) - 1.0) < 0.01
+    assert abs(out.peak_leg_load_landing / float(design.P_land) - 1.0) < 1e-3
 
 
 @pytest.mark.parametrize("landing", [Landing.LOCKED, Landing.BRAKE])
@@ -244,8 +248,9 @@ def test_tiny_robot_masses_are_far_from_mjminval():
 
 @pytest.mark.parametrize("damping_ratio", [0.3, 1.0, 3.0])
 def test_mujoco_constraints_have_the_leg_stiffness_at_any_damping(damping_ratio):
-    # MuJoCo's own constraint rows (efc_KBIP: acceleration stiffness k and impedance d) times
-    # the mass behind each row give the force stiffness: it must be E*A/l for contact and stop.
+    # MuJoCo's own constraint rows (efc_KBIP: K = 1/(d tau zeta)^2 and impedance d): the mass
+    # behind each row times d^2 K is the spring the motion feels (robot.solref_for, measured by
+    # the test below); it must be E*A/l for contact and stop.
     design = designed(1.0)
     sim = JumpSimulation(robot_of(design), SimConfig(damping_ratio=damping_ratio))
     for _ in range(500):
@@ -256,11 +261,47 @@ def test_mujoco_constraints_have_the_leg_stiffness_at_any_damping(damping_ratio)
     for row in range(sim.data.nefc):
         k, _, d, _ = sim.data.efc_KBIP[row]
         kind = sim.data.efc_type[row]
-        mass = reduced if kind == mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT else 1.0
-        assert_allclose(mass * d * k, target, rtol=1e-9)
+        if kind == mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT:
+            assert_allclose(reduced * d * d * k, target, rtol=1e-9)
+        else:  # MuJoCo's blend of a contact is CONTACT_MASS_RATIO stronger (robot.py)
+            assert_allclose(1.0 * d * d * k * CONTACT_MASS_RATIO, target, rtol=1e-9)
         kinds.add(int(kind))
     assert kinds == {int(mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT),
                      int(mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS)}
+
+
+@pytest.mark.parametrize("zeta", [0.05, 0.2])
+def test_a_contact_has_the_spring_and_damping_ratio_asked_for(zeta):
+    # A mass on the sim's kind of contact (its impedance) rings about its rest: the period and
+    # the log decrement of its first swings are the stiffness and damping ratio it really has.
+    stiffness, mass, dt = 1000.0, 1.0, 2e-5  # any units; the swing settles within 20 s
+    impedance = [CONSTRAINT_IMPEDANCE, CONSTRAINT_IMPEDANCE, 0.001, 0.5, 2.0]
+    solref = contact_solref(mass, stiffness, zeta)
+    spec = mujoco.MjSpec()
+    spec.option.timestep, spec.option.gravity = dt, [0.0, 0.0, -1.0]
+    spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[1.0, 1.0, 0.1], condim=1,
+                            solref=solref, solimp=impedance)
+    body = spec.worldbody.add_body(pos=[0.0, 0.0, 0.1])
+    body.explicitinertial, body.mass, body.inertia = True, mass, [1.0, 1.0, 1.0]
+    body.add_joint(type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0])
+    body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.1, 0.0, 0.0], condim=1,
+                  solref=solref, solimp=impedance)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    heights = []
+    for _ in range(1_000_000):
+        mujoco.mj_step(model, data)
+        heights.append(float(data.qpos[0]))
+    rest = heights[-1]
+    swing = [h - rest for h in heights]
+    peaks = [i for i in range(1, len(swing) - 1)
+             if swing[i - 1] < swing[i] >= swing[i + 1] and swing[i] > 0.0]
+    first, second = peaks[1], peaks[2]
+    decrement = math.log(swing[first] / swing[second])
+    measured_zeta = decrement / math.sqrt(4.0 * math.pi ** 2 + decrement ** 2)
+    omega = 2.0 * math.pi / ((second - first) * dt) / math.sqrt(1.0 - measured_zeta ** 2)
+    assert measured_zeta == pytest.approx(zeta, rel=1e-3)
+    assert mass * omega ** 2 == pytest.approx(stiffness, rel=1e-3)
 
 
 def test_a_slow_paced_run_is_cancelled_at_once_and_too_slow_a_pace_is_refused():
