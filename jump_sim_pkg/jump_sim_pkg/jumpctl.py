@@ -12,9 +12,9 @@
 
 `design` and `export` answer from the design library in this process (`design --service`: from
 the design node); `sweep` runs the sweep library (a local Dask cluster, or --scheduler). `jump`
-talks to the running stack over ROS 2; where none answers within a few
-seconds they start the nodes they need for the one call. Exit status: 0 success (jump: the verdict passed),
-1 the verdict failed, 2 the input was refused.
+talks to the running stack over ROS 2; where none answers within a few seconds it starts the
+nodes it needs for the one call. Exit status: 0 success (jump: the verdict passed), 1 the
+verdict failed, 2 the input was refused.
 """
 
 from __future__ import annotations

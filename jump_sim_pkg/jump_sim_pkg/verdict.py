@@ -82,6 +82,7 @@ PHASE_WORDS = {"stroke": "during the push", "landing": "at landing"}
 
 
 def leg_fails(verdict: dict) -> list[str]:
-    """Where the measured leg load exceeded P_buc: "stroke", "landing" (in that order)."""
+    """Where the measured leg load was not within P_buc (a NaN load is not): "stroke",
+    "landing" (in that order); what leg_load_ok sums up."""
     return [phase for phase in PHASE_WORDS
-            if verdict.get(f"peak_leg_load_{phase}", 0.0) > verdict.get("buckling_load", 0.0)]
+            if not verdict.get(f"peak_leg_load_{phase}", 0.0) <= verdict.get("buckling_load", 0.0)]

@@ -49,6 +49,8 @@ def test_leg_overload_is_a_separate_finding():
     pushed = judge(DESIGN, result(peak_leg_load_stroke=1.0, peak_leg_load_landing=5.0),
                    Tolerances())
     assert pushed["reason"].startswith("LEG FAILS during the push and at landing")
+    unread = judge(DESIGN, result(peak_leg_load_landing=math.nan), Tolerances())
+    assert not unread["leg_load_ok"] and unread["reason"].startswith("LEG FAILS at landing")
 
 
 def test_degenerate_prediction_fails_instead_of_crashing():
