@@ -97,11 +97,11 @@ def limits_warning(design: model.Design) -> str:
     broken = model.limits_broken(design)
     if not broken:
         return ""
-    loads = {"design": ("design load k_loa m_b g", design.P),
-             "stroke": ("stroke load F + m_l g", design.P_str),
-             "landing": ("braked landing load", design.P_land)}
-    named = "; ".join(f"{loads[name][0]} = {float(loads[name][1] / design.P_buc):.3g} P_buc"
-                      for name in broken)
+    def times_p_buc(name: str) -> str:
+        load, _, label = model.LEG_LOADS[name]
+        return f"{label} = {float(getattr(design, load) / design.P_buc):.3g} P_buc"
+
+    named = "; ".join(times_p_buc(name) for name in broken)
     return (f"; WARNING: the leg buckles: {named} (sizing strict sizes the leg for every "
             "load)")
 

@@ -75,6 +75,13 @@ STRICT_MAX_ITERATIONS = 200  # [-]
 # A load margin (P_buc over the load) below 1 by more than this breaks a limit [-]; rounding
 # of a margin that strict sizing makes exactly k_saf = 1 must not.
 MARGIN_ROUNDING = 1e-9  # [-]
+# The loads the leg carries, by the name limits_broken() gives them: (the Design attribute of
+# the load, that of its margin P_buc / load, a label).
+LEG_LOADS: dict[str, tuple[str, str, str]] = {
+    "design": ("P", "margin_design", "design load k_loa m_b g"),
+    "stroke": ("P_str", "margin_stroke", "stroke load F + m_l g"),
+    "landing": ("P_land", "margin_landing", "braked landing load"),
+}
 
 OPTIMUM_TOLERANCE = 1e-9  # bracket width on m_hat at which the optimum search stops [-]
 
@@ -360,7 +367,7 @@ def strictly_sized(make: Callable[[float], Design]) -> Design:
     STRICT_TOLERANCE. Raises DesignError where it does not settle."""
     scale, design = 1.0, make(1.0)
     for _ in range(STRICT_MAX_ITERATIONS):
-        loads = (float(design.P), float(design.P_str), float(design.P_land))
+        loads = [float(getattr(design, load)) for load, _, _ in LEG_LOADS.values()]
         if not all(math.isfinite(load) for load in loads):
             break  # no lift-off, no landing load: nothing to size for
         step = (design.constants.k_saf * max(loads) / float(design.P_buc)) ** (1.0 / 3.0)
@@ -385,18 +392,14 @@ def sizing_name(index: int) -> str:
 def is_strictly_sized(design: Design) -> bool:
     """Whether a scalar design's leg is the strict one: its smallest margin is k_saf, to the
     strict sizing's tolerance."""
-    margins = (design.margin_design, design.margin_stroke, design.margin_landing)
-    smallest = min(float(margin) for margin in margins)
+    smallest = min(float(getattr(design, margin)) for _, margin, _ in LEG_LOADS.values())
     return abs(smallest / design.constants.k_saf - 1.0) <= MARGIN_ROUNDING
 
 
 def limits_broken(design: Design) -> list[str]:
-    """Which loads of a scalar design exceed the leg's buckling load: "design", "stroke",
-    "landing"."""
-    margins = {"design": design.margin_design, "stroke": design.margin_stroke,
-               "landing": design.margin_landing}
-    return [name for name, margin in margins.items()
-            if float(margin) < 1.0 - MARGIN_ROUNDING]
+    """Which loads of a scalar design exceed the leg's buckling load (LEG_LOADS names)."""
+    return [name for name, (_, margin, _) in LEG_LOADS.items()
+            if float(getattr(design, margin)) < 1.0 - MARGIN_ROUNDING]
 
 
 # --- One validated design, as the service answers it ----------------------------------------

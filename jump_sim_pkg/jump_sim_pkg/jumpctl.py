@@ -103,15 +103,14 @@ def stack_for_call(client, nodes: tuple[str, ...], ready, params: Optional[dict]
     graph is watched for as long as `jumpctl up` looks (stack.probe_seconds()) before a stack
     is started for this call.
     """
+    from jump_design_pkg.client import poll_until
     from jump_sim_pkg.stack import probe_seconds
     if ready(DISCOVERY_WAIT):
         yield
         return
-    deadline = time.monotonic() + max(0.0, probe_seconds() - DISCOVERY_WAIT)
+    poll_until(lambda: bool(client.nodes_seen(nodes)),
+               max(0.0, probe_seconds() - DISCOVERY_WAIT), client.context)
     seen = client.nodes_seen(nodes)
-    while not seen and time.monotonic() < deadline:
-        time.sleep(0.05)
-        seen = client.nodes_seen(nodes)
     if seen:
         if not ready(START_WAIT):
             raise RuntimeError(f"{', '.join(seen)} running, but the rest of {', '.join(nodes)} "

@@ -52,13 +52,10 @@ def judge(design: dict, result: dict, tolerances: Tolerances) -> dict:
     loads = {"stroke": float(result["peak_leg_load_stroke"]),
              "landing": float(result["peak_leg_load_landing"])}
     verdict["buckling_load"] = p_buc
-    leg_ok = True
     for phase, load in loads.items():
         verdict[f"peak_leg_load_{phase}"] = load
         verdict[f"leg_load_margin_{phase}"] = p_buc / load if load > 0.0 else 0.0
-        if not load <= p_buc:
-            leg_ok = False
-    verdict["leg_load_ok"] = leg_ok
+    leg_ok = verdict["leg_load_ok"] = not leg_fails(verdict)
     legs = ", ".join(f"{phase} load {load:.4g} N = {load / p_buc:.3g} P_buc"
                      for phase, load in loads.items() if load > 0.0 and p_buc > 0.0)
     if result.get("status", 0) != 0:
