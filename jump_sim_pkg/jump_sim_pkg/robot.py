@@ -267,5 +267,6 @@ def build_spec(robot: RobotSpec, force_scale: float, timestep: float,
     # Holds the leg where it stands during the middle of the stroke (jump._Runner.stroke), when
     # it rests on the ground under a constant load; its data[0] is set when switched on.
     spec.add_equality(name="hold", type=mujoco.mjtEq.mjEQ_JOINT, name1="leg_z", active=False,
-                      solref=ground_solref, solimp=HOLD_IMPEDANCE)
+                      solref=solref_for(m_b + m_l, r.stiffness, damping_ratio),
+                      solimp=HOLD_IMPEDANCE)
     return spec
