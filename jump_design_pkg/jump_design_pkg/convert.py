@@ -41,7 +41,8 @@ def answer_request(request, defaults: model.Constants) -> tuple[model.Design, in
     return model.solve_design(
         leg_length=request.leg_length, jump_rate=request.jump_rate,
         mass_rate=request.mass_rate, force_mass_rate=request.force_mass_rate,
-        c=constants, sizing=model.sizing_name(request.sizing))
+        c=constants, sizing=model.sizing_name(request.sizing),
+        solve_foot=bool(request.solve_foot))
 
 
 def fill_design_msg(msg: DesignMsg, design: model.Design, objective: int,

@@ -35,6 +35,8 @@ class Constants:
     lacc_ratio: float = 1.0  # l_acc / l [-]
     g: float = STANDARD_GRAVITY  # gravitational acceleration [m/s^2]
     k_saf: float = 1.0  # strict sizing: P_buc >= k_saf times each load the leg carries [-]
+    k_foot: float = 0.0  # stiffness of a pad under the foot, in series with the leg [N/m]; 0: none
+    zeta_foot: float = 1.0  # damping ratio of the foot's ground contact, on the striking mass [-]
 
 
 # Admissible ranges of the constants, inclusive, used by the node's parameter descriptors and by
@@ -48,6 +50,8 @@ CONSTANT_RANGES: dict[str, tuple[float, float]] = {
     "lacc_ratio": (1e-3, 1e2),
     "g": (1e-3, 1e3),
     "k_saf": (1e-3, 1e6),
+    "k_foot": (0.0, 1e18),  # 0 = no foot
+    "zeta_foot": (1e-2, 1e2),
 }
 
 CONSTANT_DESCRIPTIONS: dict[str, str] = {
@@ -59,7 +63,13 @@ CONSTANT_DESCRIPTIONS: dict[str, str] = {
     "lacc_ratio": "acceleration distance over leg length, l_acc/l [-]",
     "g": "gravitational acceleration [m/s^2]",
     "k_saf": "safety factor of strict sizing: P_buc >= k_saf * each load on the leg [-]",
+    "k_foot": "stiffness of a compliant pad under the foot, in series with the leg's axial "
+              "stiffness [N/m]; 0 = no foot (the leg strikes rigid ground)",
+    "zeta_foot": "damping ratio of the foot's ground contact on the mass that strikes it [-]",
 }
+
+# Constants whose 0 means "none" (no foot) rather than a value out of range.
+OPTIONAL_CONSTANTS = ("k_foot",)
 
 LEG_LENGTH_RANGE = (1e-6, 1e3)  # [m]
 MASS_RATE_RANGE = (1e-6, 1e6)  # [-], further bounded by k_act
@@ -204,6 +214,97 @@ def stroke_velocity(force: ArrayLike, m_hat: ArrayLike, m_total: ArrayLike, l_ac
         return np.sqrt(np.where(net > 0.0, net, np.nan))
 
 
+# --- The landing on a foot -------------------------------------------------------------------
+
+def contact_stiffness(k_leg: ArrayLike, k_foot: float) -> np.ndarray:
+    """Stiffness of the ground contact: the column's, in series with the foot's (0: none) [N/m]."""
+    k_leg = _as_float(k_leg)
+    if k_foot == 0.0:
+        return k_leg
+    return 1.0 / (1.0 / k_leg + 1.0 / k_foot)
+
+
+def _impact_peak(mass: float, stiffness: float, zeta: float, speed: float,
+                 load: float) -> float:
+    """The largest force G = k x + c x' of a linear spring-damper (stiffness k, damping ratio
+    zeta on `mass`) struck at `speed` by the mass, pressed by a constant `load`: m x'' = load -
+    G, x(0) = 0, x'(0) = speed [N]. With y = x - load/k the motion is the free one, so G -
+    load is a sum of two exponentials (or a damped sinusoid); G is largest at the strike (t =
+    0) or where dG/dt = 0, which has the closed forms below. Contact is taken to last through
+    the peak (G > 0), as it does for the loads here."""
+    omega = math.sqrt(stiffness / mass)
+    damping = 2.0 * zeta * mass * omega
+    y0, v0 = -load / stiffness, speed
+    times = [0.0]
+    if zeta < 1.0:
+        sigma, omega_d = zeta * omega, omega * math.sqrt(1.0 - zeta * zeta)
+        a, b = y0, (v0 + sigma * y0) / omega_d
+        p = stiffness * a + damping * (omega_d * b - sigma * a)
+        q = stiffness * b - damping * (sigma * b + omega_d * a)
+        phase = math.atan2(omega_d * q - sigma * p, sigma * q + omega_d * p) % math.pi
+        times += [(phase + n * math.pi) / omega_d for n in range(2)]  # the later ones decay
+
+        def force(t: float) -> float:
+            w = omega_d * t
+            return load + math.exp(-sigma * t) * (p * math.cos(w) + q * math.sin(w))
+    elif zeta == 1.0:
+        a, b = y0, v0 + omega * y0
+        p, q = stiffness * a + damping * (b - omega * a), (stiffness - damping * omega) * b
+        if q != 0.0:
+            times.append(1.0 / omega - p / q)
+
+        def force(t: float) -> float:
+            return load + (p + q * t) * math.exp(-omega * t)
+    else:
+        root = math.sqrt(zeta * zeta - 1.0)
+        l1, l2 = -omega * (zeta - root), -omega * (zeta + root)
+        a2 = (v0 - l1 * y0) / (l2 - l1)
+        a1 = y0 - a2
+        p1, p2 = (stiffness + damping * l1) * a1, (stiffness + damping * l2) * a2
+        ratio = -p2 * l2 / (p1 * l1) if p1 != 0.0 else -1.0
+        if ratio > 0.0:
+            times.append(math.log(ratio) / (l1 - l2))
+
+        def force(t: float) -> float:
+            return load + p1 * math.exp(l1 * t) + p2 * math.exp(l2 * t)
+    return max(force(t) for t in times if t >= 0.0)
+
+
+def impact_peak(mass: ArrayLike, stiffness: ArrayLike, zeta: ArrayLike, speed: ArrayLike,
+                load: ArrayLike) -> np.ndarray:
+    """_impact_peak() of scalars, or elementwise of arrays [N]."""
+    args = (mass, stiffness, zeta, speed, load)
+    if all(isinstance(x, (float, int)) for x in args):
+        return _impact_peak(*map(float, args))
+    return np.vectorize(_impact_peak, otypes=[float])(*args)
+
+
+def leg_loads(k_leg, m_l, m_b, force, v_jum, c: Constants):
+    """The largest column loads of the push, of a braked landing and of a locked one [N].
+
+    Push: the leg stands on the ground, at rest, and carries the actuator's reaction F at its
+    top and the ground's F + m_l g at its foot. Braked landing: the leg strikes at v_jum pressed
+    by the brake (F) and its weight; locked: the whole robot strikes as one mass under its
+    weight. Without a foot, the column strikes the rigid ground critically damped: the damper
+    takes the whole speed at once, 2 v sqrt(k m) -- the peak, since the spring's force grows
+    more slowly than the damper's falls at zeta >= 1/2 -- and the rigid ground passes the load
+    that presses the leg at once, so it adds in full; the push's load is then F + m_l g. With a
+    foot the contact is the pad in series with the column, a linear spring-damper
+    (impact_peak): the landings strike it; the push steps its load from the crouched robot's
+    weight M g by F - m_b g, which it overshoots (by e^-2 of the step at zeta = 1).
+    """
+    m_total = m_b + m_l
+    quasi_static = force + m_l * c.g
+    if c.k_foot == 0.0:
+        braked = 2.0 * v_jum * _sqrt(k_leg * m_l) + quasi_static
+        locked = 2.0 * v_jum * _sqrt(k_leg * m_total) + m_total * c.g
+        return quasi_static, braked, locked
+    k = contact_stiffness(k_leg, c.k_foot)
+    stroke = m_total * c.g + impact_peak(m_l, k, c.zeta_foot, 0.0 * v_jum, force - m_b * c.g)
+    return (stroke, impact_peak(m_l, k, c.zeta_foot, v_jum, quasi_static),
+            impact_peak(m_total, k, c.zeta_foot, v_jum, m_total * c.g))
+
+
 # --- Optimal mass rate (Figs. 7 and 8) -------------------------------------------------------
 
 def _golden_section_min(objective, lower: np.ndarray, upper: np.ndarray,
@@ -277,12 +378,14 @@ class Design:
     h_max: np.ndarray  # predicted rise of the centre of mass [m]
     P: np.ndarray  # design load k_loa m_b g [N]
     P_buc: np.ndarray  # Euler buckling load of the leg [N]
-    P_str: np.ndarray  # stroke load: the column's load during the push, F + m_l g [N]
-    P_land: np.ndarray  # braked landing load, 2 v_jum sqrt(k_leg m_l) + F + m_l g [N]
+    P_str: np.ndarray  # stroke load: the column's largest load during the push (leg_loads) [N]
+    P_land: np.ndarray  # braked landing load, the leg striking (landing_loads) [N]
+    P_land_locked: np.ndarray  # locked landing load, the whole robot striking [N]
     margin_design: np.ndarray  # P_buc / P [-]
     margin_stroke: np.ndarray  # P_buc / P_str [-]
     margin_landing: np.ndarray  # P_buc / P_land [-]
     k_leg: np.ndarray  # axial stiffness of the leg column E A / l [N/m]
+    k_contact: np.ndarray  # stiffness of the ground contact, the leg in series with the foot [N/m]
     t_acc: np.ndarray  # stroke time [s]
     power_peak: np.ndarray  # F v_acc [W]
     energy: np.ndarray  # F l_acc [J]
@@ -321,19 +424,16 @@ def design_from_force(force: ArrayLike, m_hat: ArrayLike, l: ArrayLike,
     accel = (force - m_b * c.g) / m_b
     power_peak = force * v_acc
     design_load, p_buc = c.k_loa * m_b * c.g, buckling_load(d, l, c)
-    stroke_load = force + m_l * c.g
     k_leg = c.e * (math.pi * d ** 2 / 4.0) / l
-    # the leg strikes at v_jum a critically damped contact of its own stiffness: the damper
-    # takes the whole speed at once, 2 v sqrt(k m_l), the peak; the braked body adds up to F
-    landing_load = 2.0 * v_jum * _sqrt(k_leg * m_l) + stroke_load
+    stroke_load, landing_load, locked_load = leg_loads(k_leg, m_l, m_b, force, v_jum, c)
     return Design(
         J_hat=jump_rate_for_force(force, m_hat, m_total, c.g), m_hat=m_hat, l=l, l_acc=l_acc,
         rho_act=rho_act, d=d, m_b=m_b, m_l=m_l, m_fra=m_fra, m_act=m_act, M=m_total, F=force,
         F_hat=force / (m_act * c.g), e_los=e_los, v_acc=v_acc, v_jum=v_jum,
         h_max=v_jum ** 2 / (2.0 * c.g), P=design_load, P_buc=p_buc, P_str=stroke_load,
-        P_land=landing_load, margin_design=p_buc / design_load,
+        P_land=landing_load, P_land_locked=locked_load, margin_design=p_buc / design_load,
         margin_stroke=p_buc / stroke_load, margin_landing=p_buc / landing_load,
-        k_leg=k_leg, t_acc=v_acc / accel, power_peak=power_peak,
+        k_leg=k_leg, k_contact=contact_stiffness(k_leg, c.k_foot), t_acc=v_acc / accel, power_peak=power_peak,
         energy=force * l_acc, specific_power=power_peak / m_act, constants=c)
 
 
@@ -381,6 +481,44 @@ def strictly_sized(make: Callable[[float], Design]) -> Design:
                       f"in d did not settle in {STRICT_MAX_ITERATIONS} steps)")
 
 
+# The stiffest-foot solve: the feet it tries, as multiples of the leg's axial stiffness, and how
+# closely it brackets the answer (relative, in k_foot) [-].
+FOOT_SEARCH_RANGE = (1e-9, 1e6)  # [k_leg]
+FOOT_TOLERANCE = 1e-12  # [-]
+
+
+def stiffest_foot(make: Callable[[Constants], Design], c: Constants) -> float:
+    """The stiffest foot k_foot [N/m] under which the braked landing load of the design
+    make(constants) stays within P_buc / k_saf; 0 when the leg holds on rigid ground, no foot
+    needed. The landing load grows with the foot's stiffness and P_buc does not depend on it,
+    so bisection on log k_foot within FOOT_SEARCH_RANGE of the leg's stiffness. Raises
+    DesignError where even the softest foot there breaks the leg (the load pressing the leg
+    alone, F + m_l g, is too much for it)."""
+    rigid = make(dataclasses.replace(c, k_foot=0.0))
+    target = float(rigid.P_buc) / c.k_saf
+
+    def holds(k_foot: float) -> bool:
+        return float(make(dataclasses.replace(c, k_foot=k_foot)).P_land) <= target
+
+    if float(rigid.P_land) <= target:
+        return 0.0
+    k_leg = float(rigid.k_leg)
+    lo, hi = (bound * k_leg for bound in FOOT_SEARCH_RANGE)
+    if not holds(lo):
+        softest = make(dataclasses.replace(c, k_foot=lo))
+        raise DesignError("solve_foot", (
+            f"no foot keeps the braked landing within P_buc / k_saf = {target:.4g} N: a pad "
+            f"{FOOT_SEARCH_RANGE[0]:g} times as stiff as the leg still gives "
+            f"{float(softest.P_land):.4g} N (the leg carries F + m_l g = "
+            f"{float(rigid.F) + float(rigid.m_l) * c.g:.4g} N as it lands)"))
+    if holds(hi):
+        return hi  # a pad as stiff as this is no softer than the column itself
+    while hi / lo - 1.0 > FOOT_TOLERANCE:
+        mid = math.sqrt(lo * hi)
+        lo, hi = (mid, hi) if holds(mid) else (lo, mid)
+    return lo
+
+
 def sizing_name(index: int) -> str:
     """The SIZINGS name of a message's sizing field (ComputeDesign.Request.SIZING_*)."""
     if not 0 <= index < len(SIZINGS):
@@ -417,19 +555,24 @@ def _check_positive_finite(field: str, value: float, bounds: tuple[float, float]
 def check_constants(c: Constants) -> None:
     """Raise DesignError naming the first constant that is not finite, positive and in range."""
     for name, bounds in CONSTANT_RANGES.items():
+        if name in OPTIONAL_CONSTANTS and getattr(c, name) == 0.0:
+            continue
         _check_positive_finite(f"constants.{name}", getattr(c, name), bounds)
 
 
 def solve_design(leg_length: float, jump_rate: float = 0.0, mass_rate: float = 0.0,
-                 force_mass_rate: float = 0.0,
-                 c: Constants = Constants(), sizing: str = "paper") -> tuple[Design, int]:
+                 force_mass_rate: float = 0.0, c: Constants = Constants(),
+                 sizing: str = "paper", solve_foot: bool = False) -> tuple[Design, int]:
     """Validate one design request and answer it; returns (design, objective).
 
     Exactly one of jump_rate (J to reach) and force_mass_rate (F_hat available) is > 0.
     mass_rate 0 chooses the optimum: min F_hat at that J, or max J at that F_hat. objective is
     0 (m_hat given), 1 (min F_hat) or 2 (max J), as in ComputeDesign.srv. sizing is one of
     SIZINGS; the optimum m_hat is the paper's (strict sizing scales every mass and F alike, so
-    F_hat and J at a given m_hat do not change). Raises DesignError.
+    F_hat and J at a given m_hat do not change). solve_foot: replace c.k_foot by the stiffest
+    foot that keeps the braked landing within P_buc / k_saf for the paper's leg
+    (stiffest_foot), before a strict sizing, which then sizes for what is left. Raises
+    DesignError.
     """
     if sizing not in SIZINGS:
         raise DesignError("sizing", f"must be one of {', '.join(SIZINGS)}, got {sizing!r}")
@@ -456,6 +599,9 @@ def solve_design(leg_length: float, jump_rate: float = 0.0, mass_rate: float = 0
         objective = 0 if mass_rate > 0.0 else 1
         if objective == 1:
             mass_rate = _cached_optimum(1, jump_rate, c.k_act)
+        if solve_foot:
+            c = dataclasses.replace(c, k_foot=stiffest_foot(
+                lambda k: design_for_jump_rate(jump_rate, mass_rate, leg_length, k), c))
         design = design_for_jump_rate(jump_rate, mass_rate, leg_length, c)
         if sizing == "strict":
             design = strictly_sized(
@@ -466,6 +612,11 @@ def solve_design(leg_length: float, jump_rate: float = 0.0, mass_rate: float = 0
         if objective == 2:
             mass_rate = _cached_optimum(2, force_mass_rate, c.k_act)
         design = design_for_force_mass_rate(force_mass_rate, mass_rate, leg_length, c)
+        if solve_foot and float(design.J_hat) > 0.0:
+            c = dataclasses.replace(c, k_foot=stiffest_foot(
+                lambda k: design_for_force_mass_rate(force_mass_rate, mass_rate, leg_length, k),
+                c))
+            design = design_for_force_mass_rate(force_mass_rate, mass_rate, leg_length, c)
         if not float(design.J_hat) > 0.0:
             raise DesignError("force_mass_rate", (
                 f"F_hat = {force_mass_rate:g} cannot lift the body at m_hat = {mass_rate:.6g}: "

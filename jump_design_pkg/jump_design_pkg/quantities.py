@@ -37,9 +37,11 @@ DESIGN = (
     Quantity("P_str", "stroke_load", "N", "stroke load F + m_l g"),
     Quantity("margin_design", "design_load_margin", "-", "margin P_buc / P"),
     Quantity("P_land", "landing_load", "N", "braked landing load"),
+    Quantity("P_land_locked", "locked_landing_load", "N", "locked landing load"),
     Quantity("margin_stroke", "stroke_load_margin", "-", "margin P_buc / stroke load"),
     Quantity("margin_landing", "landing_load_margin", "-", "margin P_buc / landing load"),
     Quantity("k_leg", "leg_axial_stiffness", "N/m", "leg axial stiffness EA/l"),
+    Quantity("k_contact", "contact_stiffness", "N/m", "ground contact stiffness"),
     Quantity("v_acc", "stroke_velocity", "m/s", "stroke-end speed v_acc"),
     Quantity("v_jum", "jump_velocity", "m/s", "lift-off speed v_jum"),
     Quantity("h_max", "predicted_h_max", "m", "predicted h_max"),
@@ -60,6 +62,8 @@ CONSTANTS = (
     Quantity("lacc_ratio", "lacc_ratio", "-", "stroke ratio l_acc/l"),
     Quantity("g", "g", "m/s^2", "gravity g"),
     Quantity("k_saf", "k_saf", "-", "strict sizing safety factor k_saf"),
+    Quantity("k_foot", "k_foot", "N/m", "foot stiffness k_foot (0: none)"),
+    Quantity("zeta_foot", "zeta_foot", "-", "foot damping ratio zeta_foot"),
 )
 
 # Unit of every JSON key of a design, constants included.

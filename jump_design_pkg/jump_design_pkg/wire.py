@@ -35,13 +35,14 @@ NODE_NAMES = ("design_node", "sim_node", "monitor_node", "sweep_node")
 # Each node still checks ranges itself, at declaration.
 NODE_PARAMETERS: dict[str, dict[str, type]] = {
     "design_node": {name: float for name in ("k_loa", "k_act", "n", "rho_fra", "e", "k_saf",
-                                              "lacc_ratio", "g")},
+                                              "lacc_ratio", "g", "k_foot", "zeta_foot")},
     "sim_node": {"force_scale": float, "timestep": float, "flight_timestep": float,
                  "landing_mode": str, "publish_rate": float, "clock_rate": float,
                  "joint_state_rate": float, "real_time_factor": float, "damping_ratio": float,
                  "max_sim_time": float, "auto_simulate": bool},
     "monitor_node": {"h_max_tolerance": float, "jump_rate_tolerance": float,
                      "v_liftoff_tolerance": float, "e_los_tolerance": float,
+                     "stroke_load_tolerance": float, "landing_load_tolerance": float,
                      "result_timeout": float, "expect_every_design": bool},
     "sweep_node": {"workers": int, "scheduler": str},
 }

@@ -28,14 +28,18 @@ float64 total_mass            # M = m_b + m_l [kg]
 float64 force                 # F, constant actuator force over the stroke [N]
 float64 design_load           # P = k_loa * m_b * g [N]
 float64 buckling_load         # P_buc = n pi^2 E I / l^2, I = pi d^4 / 64 [N]
-float64 stroke_load           # F + m_l g, the leg column's load during the push [N]
-float64 landing_load          # braked landing: 2 v_jum sqrt(k_leg m_l) + F + m_l g [N]
+float64 stroke_load           # the leg column's largest load during the push [N]: F + m_l g
+                              # on rigid ground; with a foot, its overshoot of the step too
+float64 landing_load          # braked landing, the leg striking [N]; rigid ground:
+                              # 2 v_jum sqrt(k_leg m_l) + F + m_l g
+float64 locked_landing_load   # locked landing, the whole robot striking [N]
 float64 design_load_margin    # P_buc / design_load [-]; < 1: the leg buckles under P
 float64 stroke_load_margin    # P_buc / stroke_load [-]; < 1: the leg buckles during the push
 float64 landing_load_margin   # P_buc / landing_load [-]; < 1: the leg buckles at landing
 uint8 sizing                  # ComputeDesign.Request.SIZING_* the leg diameter was chosen by
 string[] limits_broken        # loads beyond P_buc: "design", "stroke", "landing"; empty: it holds
 float64 leg_axial_stiffness   # E * A / l, A = pi d^2 / 4 [N/m]
+float64 contact_stiffness     # the ground contact: the leg in series with the foot [N/m]
 
 # Kinematics of the predicted jump
 float64 stroke_velocity       # v_acc, body speed at stroke end (20) [m/s]

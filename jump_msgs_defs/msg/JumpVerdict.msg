@@ -26,6 +26,16 @@ float64 measured_e_los       # [-]
 float64 e_los_rel_error      # [-]
 float64 e_los_tolerance      # [-]
 
+float64 predicted_stroke_load    # the design's stroke_load [N]
+float64 measured_stroke_load     # peak column load during the push [N]
+float64 stroke_load_rel_error    # [-]
+float64 stroke_load_tolerance    # [-]
+
+float64 predicted_landing_load   # the design's landing_load (brake) or locked_landing_load [N]
+float64 measured_landing_load    # peak column load at landing [N]; all four 0: no landing run
+float64 landing_load_rel_error   # [-]
+float64 landing_load_tolerance   # [-]
+
 float64 buckling_load            # P_buc [N]
 float64 peak_leg_load_stroke     # [N]
 float64 peak_leg_load_landing    # [N]; 0 without landing

@@ -25,8 +25,10 @@ def rederived(design: dict) -> tuple[dict, list[str]]:
     inputs = {"force": design.get("F"), "mass_rate": design.get("m_hat"),
               "leg_length": design.get("l"),
               **{f"constants.{q.field}": design.get(q.key) for q in quantities.CONSTANTS}}
+    optional = {f"constants.{name}" for name in model.OPTIONAL_CONSTANTS}  # 0: none
     bad = [name for name, value in inputs.items()
-           if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0)]
+           if not (isinstance(value, (int, float)) and math.isfinite(value)
+                   and (value > 0.0 or (value == 0.0 and name in optional)))]
     if bad:
         return {}, bad
     sizing = design.get("sizing", "paper")

@@ -30,7 +30,13 @@ def robot_from_design(design: DesignMsg):
     g = float(design.constants.g)
     if not (math.isfinite(g) and g > 0.0):
         raise ValueError(f"design.constants.g: must be a finite number > 0, got {g!r}")
-    return RobotSpec(gravity=g, **values)
+    foot = {"foot_stiffness": float(design.constants.k_foot),
+            "foot_damping_ratio": float(design.constants.zeta_foot)}
+    if foot["foot_damping_ratio"] == 0.0 and foot["foot_stiffness"] == 0.0:
+        foot["foot_damping_ratio"] = 1.0  # a design from before the foot: no foot
+    robot = RobotSpec(gravity=g, **values, **foot)
+    robot.check()  # names a foot field that is out of range
+    return robot
 
 
 # JumpState's float64 fields in message order; each is the Sample attribute of the same name.

@@ -15,8 +15,8 @@ import mujoco
 
 from jump_sim_pkg.outcome import (JumpOutcome, Landing, Phase, Sample, SimConfig,  # noqa: F401
                                   Status)
-from jump_sim_pkg.robot import (RobotSpec, Scale, ScaledRobot, TimeScales, build_model,
-                                contact_solref)
+from jump_sim_pkg.robot import (GroundContact, RobotSpec, Scale, ScaledRobot, TimeScales,
+                                build_model)
 
 # Timestep policy: steps per end-stop time constant (MuJoCo needs >= 2), per stroke, per
 # sqrt(l/g). The stop is the fastest thing in the robot; the stroke sets the accuracy of v_acc.
@@ -142,7 +142,11 @@ class JumpSimulation:
         # larger than the fine steps). Not bound to the sample period, so that what a run
         # measures does not depend on it: a state sample there comes with the step after it.
         self.mid_stroke_dt = 0.0
-        if config.timestep <= 0.0:
+        # Not with a foot either: the hold gives under its load by what the coarse steps leave
+        # of its stiffness, which the column's hard contact covers, but a foot's pad, carrying
+        # its load as a spring, does not (the leg sank 6 times its static deflection, and
+        # sprang back as it was let go).
+        if config.timestep <= 0.0 and not robot.has_foot:
             mid = min(self.time_scales.stroke / MID_STROKE_STEPS,
                       MID_STROKE_CONTACT_TIMES * self.time_scales.contact)
             self.mid_stroke_dt = mid if mid >= 4.0 * self.dt else 0.0
@@ -172,7 +176,8 @@ class JumpSimulation:
         self._si = (scale.time, scale.length, scale.velocity, scale.force)  # scaled -> SI
         self.scaled = ScaledRobot.of(robot, config.force_scale)
         self.force = self.scaled.force  # [scaled]
-        self.contact_stiffness = robot.axial_stiffness  # [N/m], see robot.solref_for
+        self.contact = GroundContact.of(self.scaled, robot, config.damping_ratio)
+        self.contact_stiffness = robot.contact_stiffness  # [N/m], see robot.solref_for
         self.stop_stiffness = robot.axial_stiffness  # [N/m]
         # MjData's arrays, resolved once (each attribute access builds a new numpy view)
         d = self.data
@@ -226,10 +231,11 @@ class JumpSimulation:
                       _column_load(ground, push, constraint[self._stroke_v]) * force,
                       push * force)
 
-    def set_contact_mass(self, effective_mass: float) -> None:
-        """Re-tune the ground contact so it has stiffness K on the mass that strikes it."""
-        solref = contact_solref(effective_mass, self.contact_stiffness / self.scale.stiffness,
-                                self.config.damping_ratio)
+    def set_contact(self, stroke_held: bool) -> None:
+        """Re-tune the ground contact so that it is the same spring and damper under the leg
+        alone (the stroke free) as under the whole robot (the stroke held by its end stop or
+        the lock): MuJoCo's contact is tuned by the mass it moves (robot.GroundContact)."""
+        solref = self.contact.solref(self.m_leg, self.m_body, stroke_held)
         self.model.geom_solref[self._foot] = solref
         self.model.geom_solref[self._ground] = solref
 
@@ -251,11 +257,11 @@ class JumpSimulation:
         z, v = float(self.qpos[self._leg_q]), float(self.qvel[self._leg_v])
         return v + math.sqrt(v * v + 2.0 * max(z, 0.0))  # g = 1 in scaled units
 
-    def brake_stroke(self, gain: float) -> None:
-        """Push off; the brake holds the body's weight and damps the stroke: force
-        m_b g - gain * stroke velocity, within +-F [scaled gain: force per velocity]."""
+    def brake_stroke(self, gain: float, hold: float) -> None:
+        """Push off; the brake damps the stroke: force hold - gain * stroke velocity, within
+        +-F [scaled: hold a force, gain a force per velocity]."""
         self.ctrl[self._push] = 0.0
-        self.ctrl[self._brake] = self.m_body
+        self.ctrl[self._brake] = hold
         self.model.actuator_biasprm[self._brake][2] = -gain
 
     def lock_stroke(self, at: Optional[float] = None) -> None:
@@ -271,7 +277,12 @@ class JumpSimulation:
         self.model.opt.timestep = self.mid_stroke_dt
 
     def release_leg(self) -> None:
-        """The leg back on the ground contact alone, with the fine Euler steps."""
+        """The leg back on the ground contact alone, with the fine Euler steps, where the
+        hold took it: the hold gives under its load by what the coarse steps leave of its
+        stiffness (2.2e-7 l at 0.1 m, m^ = 20, J^ = 0.05), and the contact, let go with that
+        much more penetration, kicked the leg up at 1.24 times the stroke's load."""
+        self.qpos[self._leg_q] = self.model.eq_data[self._hold][0]
+        self.qvel[self._leg_v] = 0.0
         self.data.eq_active[self._hold] = 0
         self.use_flight_steps(False)
 
@@ -539,6 +550,8 @@ class _Runner:
             self.enter(Phase.SETTLED)
             return False
         sim.data.ctrl[sim._push] = sim.force
+        if sim.robot.has_foot:  # the body leaves its lower stop (GroundContact.crouched_solref)
+            sim.set_contact(stroke_held=False)
         out.t_stroke_start = self.seconds()
         self.enter(Phase.STROKE)
         qpos, qvel = sim.qpos, sim.qvel
@@ -553,6 +566,7 @@ class _Runner:
         stroke_accel = sim.force / sim.m_body - 1.0  # relative, with the leg standing [scaled]
         if sim.mid_stroke_dt > 0.0:
             peak = self.mid_stroke(transient_end)
+            transient_end = self.watch_end()  # the contact takes the load back, step by step
         while True:
             # Chunks in C while the stop is surely out of reach (half the distance left, at the
             # largest possible acceleration); the last steps before the catch one by one.
@@ -577,6 +591,8 @@ class _Runner:
                 break
         # The stroke is over: the actuator stops pushing; the end stop pulls the leg up.
         sim.data.ctrl[sim._push] = 0.0
+        if sim.robot.has_foot:
+            sim.set_contact(stroke_held=True)
         # A step's constraint forces are those of the state it starts from: the first step
         # whose ground force is zero starts at the lift-off, so the CoM is read there. Read
         # after that step, gravity alone had slowed it by g dt (0.13 % of v at 2 m, J^ 0.05).
@@ -602,15 +618,22 @@ class _Runner:
         the catch is FINE_APPROACH_CONTACT_TIMES away; the peak leg load [scaled] on the way."""
         sim = self.sim
         qpos, qvel = sim.qpos, sim.qvel
+        accel = sim.force / sim.m_body - 1.0  # of the stroke with the leg held; > 0 here
+        approach = FINE_APPROACH_CONTACT_TIMES * sim.time_scales.contact
+
+        def time_left() -> float:
+            """[scaled] until the catch at the held stroke's acceleration, less the approach"""
+            gap, v = sim.l_acc - qpos[sim._stroke_q], qvel[sim._stroke_v]
+            return (math.sqrt(v * v + 2.0 * accel * max(gap, 0.0)) - v) / accel - approach
+
         peak = 0.0
+        # A soft foot's transient may outlast the stroke: then stroke() takes it to the catch.
         while sim.data.time < transient_end:
+            if time_left() <= 0.0:
+                return peak
             self.step()
             peak = max(peak, sim.leg_force())
-        accel = sim.force / sim.m_body - 1.0  # of the stroke with the leg held; > 0 here
-        gap, v = sim.l_acc - qpos[sim._stroke_q], qvel[sim._stroke_v]
-        left = ((math.sqrt(v * v + 2.0 * accel * max(gap, 0.0)) - v) / accel
-                - FINE_APPROACH_CONTACT_TIMES * sim.time_scales.contact)
-        return max(peak, self.held_steps(int(left / sim.mid_stroke_dt)))
+        return max(peak, self.held_steps(int(time_left() / sim.mid_stroke_dt)))
 
     def held_steps(self, count: int) -> float:
         """`count` RK4 steps of mid_stroke_dt with the leg held (none if fewer than 2), in
@@ -655,10 +678,8 @@ class _Runner:
         """
         sim, out = self.sim, self.out
         sim.use_fine_rk4()
-        if sim.config.landing == Landing.LOCKED:
-            sim.set_contact_mass(sim.m_leg + sim.m_body)
-        elif sim.config.landing == Landing.BRAKE:
-            sim.set_contact_mass(sim.m_leg)
+        if sim.config.landing != Landing.NONE:
+            sim.set_contact(stroke_held=sim.config.landing == Landing.LOCKED)
         coarse_from = sim.data.time + FLIGHT_FINE_STOP_TIMES * sim.time_scales.stop
         coarse = False
         opt = self._opt
@@ -772,8 +793,13 @@ class _Runner:
         peak = sim.leg_force()
         v_land = max(v_strike, 1e-12)
         self.enter(Phase.LANDING)
-        if sim.config.landing == Landing.BRAKE:
-            sim.brake_stroke(BRAKE_GAIN * sim.force / v_land)
+        braked = sim.config.landing == Landing.BRAKE
+        if braked:
+            # The actuator held the stroke extended at F in the air, and still presses F as the
+            # leg strikes; through the impact the brake keeps F, then holds the body's weight
+            # and damps what is left of the stroke's motion.
+            gain = BRAKE_GAIN * sim.force / v_land
+            sim.brake_stroke(gain, hold=sim.force)
         limit = SETTLED_SPEED_FRACTION * self.v_liftoff
         quiet_needed = SETTLED_CONTACT_TIMES * sim.time_scales.contact
         impact_end = self.watch_end()
@@ -788,7 +814,8 @@ class _Runner:
                 self.step()
             else:
                 if next_check is None:
-                    if sim.config.landing == Landing.BRAKE:
+                    if braked:
+                        sim.brake_stroke(gain, hold=sim.m_body)
                         peak = max(peak, self.mid_braking())
                     next_check = self.steps + CHUNK_STEPS
                 self.advance(next_check - self.steps)

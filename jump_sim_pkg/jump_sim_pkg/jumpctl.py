@@ -1,7 +1,7 @@
 """jumpctl: the robot designer's command line into the jump stack.
 
   jumpctl design --jump-rate J --leg-length L [--mass-rate M] [--set NAME=VALUE ...]
-                 [--sizing paper|strict] [--json] [--service]
+                 [--sizing paper|strict] [--solve-foot] [--json] [--service]
   jumpctl export --jump-rate J --leg-length L [--mass-rate M] [--urdf FILE] [--mjcf FILE]
   jumpctl jump   --jump-rate J --leg-length L [--mass-rate M] [--force-scale S] [--strict]
                  [--json]
@@ -61,7 +61,8 @@ def design_request(args) -> ComputeDesign.Request:
     request = ComputeDesign.Request(jump_rate=args.jump_rate or 0.0, leg_length=args.leg_length,
                                     mass_rate=args.mass_rate or 0.0,
                                     force_mass_rate=getattr(args, "force_mass_rate", 0.0) or 0.0,
-                                    sizing=SIZINGS.index(getattr(args, "sizing", "paper")))
+                                    sizing=SIZINGS.index(getattr(args, "sizing", "paper")),
+                                    solve_foot=bool(getattr(args, "solve_foot", False)))
     for item in getattr(args, "set", None) or []:
         name, eq, text = item.partition("=")
         if not eq or name not in _CONSTANT_FIELDS:
@@ -468,6 +469,9 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--sizing", choices=SIZINGS, default="paper",
                        help="leg diameter: paper, eq. (13) (default), or strict: the smallest "
                             "that carries k_saf times the design, stroke and landing loads")
+        p.add_argument("--solve-foot", action="store_true",
+                       help="give the robot the stiffest foot (k_foot) that keeps its braked "
+                            "landing load within P_buc / k_saf (0: it needs none)")
         p.add_argument("--json", action="store_true", help="one JSON object, SI units")
 
     p = sub.add_parser("design", help="design a robot (the design library, in this process)")

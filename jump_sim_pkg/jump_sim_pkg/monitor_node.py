@@ -19,7 +19,7 @@ from jump_msgs_defs.msg import JumpResult, JumpState, JumpVerdict
 
 from jump_sim_pkg import consistency
 from jump_sim_pkg.convert import result_to_dict, verdict_msg
-from jump_sim_pkg.verdict import Tolerances, judge, leg_fails
+from jump_sim_pkg.verdict import TOLERANCE_NAMES, Tolerances, judge, leg_fails
 
 KEPT_DESIGNS = 10000  # designs remembered for pairing, oldest forgotten first [-]
 # The monitor's summary status goes out on /diagnostics this often, jump or no jump, so that an
@@ -33,8 +33,9 @@ class MonitorNode(Node):
 
     def __init__(self) -> None:
         super().__init__("monitor_node")
-        for name in ("h_max", "jump_rate", "v_liftoff", "e_los"):
-            self.declare_parameter(f"{name}_tolerance", 0.005, ParameterDescriptor(
+        defaults = Tolerances()
+        for name in TOLERANCE_NAMES:
+            self.declare_parameter(f"{name}_tolerance", getattr(defaults, name), ParameterDescriptor(
                 description=f"largest |relative error| of {name} that passes [-]",
                 floating_point_range=[FloatingPointRange(from_value=0.0, to_value=10.0)]))
         self.declare_parameter("result_timeout", 10.0, ParameterDescriptor(
@@ -64,7 +65,7 @@ class MonitorNode(Node):
 
     def tolerances(self) -> Tolerances:
         return Tolerances(**{name: self.get_parameter(f"{name}_tolerance").value
-                             for name in ("h_max", "jump_rate", "v_liftoff", "e_los")})
+                             for name in TOLERANCE_NAMES})
 
     def _arm(self, design_id: str) -> None:
         self._deadlines[design_id] = time.monotonic() + self.get_parameter("result_timeout").value

@@ -55,7 +55,7 @@ class SimConfig:
     max_sim_time: float = 0.0  # [s]; 0 = policy (generous multiple of the robot's time scales)
     sample_period: float = 1e-3  # sim time between state samples [s]; 0 = phase changes only
     real_time_factor: float = 0.0  # 0 = as fast as possible, 1 = wall-clock real time
-    damping_ratio: float = 1.0  # of ground contact and end stops [-]; 1 = critical
+    damping_ratio: float = 1.0  # of end stops, and of a ground contact without a foot [-]; 1 = critical
 
     def check(self) -> None:
         """Raise ValueError naming the first field out of range."""
@@ -126,7 +126,7 @@ class JumpOutcome:
     wall_time: float = 0.0  # [s]
     timestep: float = 0.0  # Euler step on the ground and at impacts [s]
     flight_timestep: float = 0.0  # RK4 step in free flight [s]
-    contact_stiffness: float = 0.0  # [N/m]
+    contact_stiffness: float = 0.0  # the leg in series with the foot [N/m]
     stop_stiffness: float = 0.0  # [N/m]
     damping_ratio: float = 0.0  # [-]
     force_scale: float = 0.0  # [-]

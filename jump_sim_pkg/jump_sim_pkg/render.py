@@ -26,7 +26,9 @@ SAMPLES = 800  # state samples over the run, for the height plot [-]
 def robot_of_report(design: dict) -> RobotSpec:
     return RobotSpec(leg_length=design["l"], stroke=design["l_acc"], leg_diameter=design["d"],
                      body_mass=design["m_b"], leg_mass=design["m_l"], force=design["F"],
-                     axial_stiffness=design["k_leg"], gravity=design["g"])
+                     axial_stiffness=design["k_leg"], gravity=design["g"],
+                     foot_stiffness=design.get("k_foot", 0.0),
+                     foot_damping_ratio=design.get("zeta_foot", 1.0))
 
 
 def config_of_report(sim: dict, sample_period: float, robot: RobotSpec) -> SimConfig:

@@ -46,6 +46,11 @@ class RobotSpec:
     force: float  # actuator force F [N] (before force_scale)
     axial_stiffness: float  # leg axial stiffness E A / l [N/m]
     gravity: float  # g [m/s^2]
+    # A compliant pad under the foot, in series with the column: its stiffness [N/m] (0: no
+    # foot, the column strikes the rigid ground) and the damping ratio of the ground contact
+    # it makes (on the mass that strikes) [-].
+    foot_stiffness: float = 0.0
+    foot_damping_ratio: float = 1.0
 
     @classmethod
     def of_design(cls, design) -> "RobotSpec":
@@ -53,14 +58,30 @@ class RobotSpec:
         return cls(leg_length=float(design.l), stroke=float(design.l_acc),
                    leg_diameter=float(design.d), body_mass=float(design.m_b),
                    leg_mass=float(design.m_l), force=float(design.F),
-                   axial_stiffness=float(design.k_leg), gravity=float(design.constants.g))
+                   axial_stiffness=float(design.k_leg), gravity=float(design.constants.g),
+                   foot_stiffness=float(design.constants.k_foot),
+                   foot_damping_ratio=float(design.constants.zeta_foot))
+
+    @property
+    def has_foot(self) -> bool:
+        return self.foot_stiffness > 0.0
+
+    @property
+    def contact_stiffness(self) -> float:
+        """Stiffness of the ground contact [N/m]: the column's, in series with the foot's."""
+        if not self.has_foot:
+            return self.axial_stiffness
+        return 1.0 / (1.0 / self.axial_stiffness + 1.0 / self.foot_stiffness)
 
     def check(self) -> None:
-        """Raise ValueError naming the first field that is not finite and positive."""
+        """Raise ValueError naming the first field that is not finite and positive (the foot's
+        stiffness may be 0: no foot)."""
         for field in dataclasses.fields(self):
             value = getattr(self, field.name)
-            if not (isinstance(value, float) and math.isfinite(value) and value > 0.0):
-                raise ValueError(f"{field.name}: must be a finite number > 0, got {value!r}")
+            least_ok = 0.0 if field.name == "foot_stiffness" else math.nextafter(0.0, 1.0)
+            if not (isinstance(value, float) and math.isfinite(value) and value >= least_ok):
+                bound = ">= 0" if least_ok == 0.0 else "> 0"
+                raise ValueError(f"{field.name}: must be a finite number {bound}, got {value!r}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -103,6 +124,7 @@ class ScaledRobot:
     stroke: float  # l_acc / l
     radius: float  # d / (2 l)
     stiffness: float  # E A / l over M g / l
+    contact_stiffness: float  # RobotSpec.contact_stiffness over M g / l
     force: float  # force_scale F / (M g)
 
     @classmethod
@@ -114,6 +136,7 @@ class ScaledRobot:
                    stroke=robot.stroke / scale.length,
                    radius=0.5 * robot.leg_diameter / scale.length,
                    stiffness=robot.axial_stiffness / scale.stiffness,
+                   contact_stiffness=robot.contact_stiffness / scale.stiffness,
                    force=force_scale * robot.force / scale.force)
 
     @property
@@ -137,21 +160,96 @@ class TimeScales:
         net = r.force - r.body_mass  # net force on the body; its weight is m_b in these units
         stroke = math.sqrt(2.0 * r.stroke * r.body_mass / net) if net > 0 else 1.0
         return cls(stop=math.sqrt(r.reduced_mass / r.stiffness),
-                   contact=math.sqrt(1.0 / r.stiffness), stroke=stroke, fall=1.0)
+                   contact=math.sqrt(1.0 / r.contact_stiffness), stroke=stroke, fall=1.0)
 
 
-# MuJoCo blends a soft constraint with the free motion by the impedance d only where its
-# estimate of the constraint's inverse mass is exact. For a contact it uses the body's
-# translational inverse mass averaged over three axes, a third of the true one for a body that
-# moves only along z; the blend is then 3d/(2d + 1), and the spring and damper act stronger by
-# q = 3/(2d + 1) (with d = 0.99: 0.67 % on the spring, 0.34 % on the damping ratio). Joint
-# limits and equalities on a joint use the joint's own inverse mass: q = 1.
-CONTACT_MASS_RATIO = 3.0 / (2.0 * CONSTRAINT_IMPEDANCE + 1.0)  # [-]
+# A soft constraint of impedance d moves the constrained coordinate by d times its reference
+# spring-damper and (1 - d) times the free motion: of a constant load pressing on it, the
+# fraction d passes at once, as through a rigid support, and only the rest loads the spring.
+# The column on rigid ground is such a hard contact (CONSTRAINT_IMPEDANCE): its compliance shows
+# in impacts, not as a static deflection. A foot is a pad that deflects under its load and
+# stores the energy, a linear spring-damper: its contact takes the smallest impedance MuJoCo
+# allows (mjMINIMP), so that 3e-4 of a load bypasses the spring (with CONTACT_MASS_RATIO).
+FOOT_IMPEDANCE = 1e-4  # [-]
 
 
-def contact_solref(effective_mass: float, stiffness: float, damping_ratio: float) -> list[float]:
-    """solref_for() of a ground contact (see CONTACT_MASS_RATIO)."""
-    return solref_for(effective_mass, stiffness, damping_ratio, CONTACT_MASS_RATIO)
+def contact_mass_ratio(impedance: float) -> float:
+    """How much stronger MuJoCo's contact acts than its solref says [-]. MuJoCo blends a soft
+    constraint with the free motion by the impedance d only where its estimate of the
+    constraint's inverse mass is exact. For a contact it uses the body's translational inverse
+    mass averaged over three axes, a third of the true one for a body that moves only along z;
+    the blend is then 3d/(2d + 1), and the spring and damper act stronger by q = 3/(2d + 1)
+    (with d = 0.99: 0.67 % on the spring, 0.34 % on the damping ratio). Joint limits and
+    equalities on a joint use the joint's own inverse mass: q = 1."""
+    return 3.0 / (2.0 * impedance + 1.0)
+
+
+CONTACT_MASS_RATIO = contact_mass_ratio(CONSTRAINT_IMPEDANCE)  # [-]
+
+
+@dataclasses.dataclass(frozen=True)
+class GroundContact:
+    """The ground contact's stiffness [scaled], damping ratio and impedance: the column's hard
+    contact, or the foot's pad (FOOT_IMPEDANCE) at the series stiffness."""
+
+    stiffness: float
+    damping_ratio: float
+    impedance: float
+
+    @classmethod
+    def of(cls, r: "ScaledRobot", robot: RobotSpec, damping_ratio: float) -> "GroundContact":
+        """damping_ratio: the simulation's, for the hard contact without a foot."""
+        if robot.has_foot:
+            return cls(r.contact_stiffness, robot.foot_damping_ratio, FOOT_IMPEDANCE)
+        return cls(r.contact_stiffness, damping_ratio, CONSTRAINT_IMPEDANCE)
+
+    @property
+    def solimp(self) -> list[float]:
+        return [self.impedance, self.impedance, 0.001, 0.5, 2.0]
+
+    def solref(self, leg_mass: float, body_mass: float, stroke_held: bool) -> list[float]:
+        """solref_for() this contact under the leg alone (the stroke free: the body acts on
+        the leg through the actuator only) or under the whole robot, the stroke held by a hard
+        constraint (an end stop or the lock) [scaled masses]."""
+        if not stroke_held:
+            return solref_for(leg_mass, self.stiffness, self.damping_ratio,
+                              contact_mass_ratio(self.impedance))
+        return solref_for(leg_mass + body_mass, self.stiffness, self.damping_ratio,
+                          held_contact_mass_ratio(self.impedance, leg_mass, body_mass))
+
+    def crouched_solref(self, leg_mass: float, body_mass: float) -> list[float]:
+        """The contact's solref from the crouch through the stroke (robot.build_spec). A
+        foot's: held (the body rests on its lower stop), re-tuned as the stroke frees and
+        holds it (JumpSimulation.set_contact), since the pad's static deflection is the
+        spring's. The column's hard contact: on the whole robot's mass with the single-body
+        ratio throughout, as every figure of the paper's designs was measured with; it passes
+        nearly all of a load at once, so its tuning shows only in impacts."""
+        if self.impedance != CONSTRAINT_IMPEDANCE:
+            return self.solref(leg_mass, body_mass, stroke_held=True)
+        return solref_for(leg_mass + body_mass, self.stiffness, self.damping_ratio,
+                          contact_mass_ratio(self.impedance))
+
+
+def held_contact_mass_ratio(impedance: float, leg_mass: float, body_mass: float) -> float:
+    """contact_mass_ratio() of the ground contact while a hard constraint (CONSTRAINT_IMPEDANCE)
+    holds the stroke: an end stop or the lock [-].
+
+    MuJoCo solves the two constraints together: with A their inverse inertia in (leg_z,
+    stroke) and R its regularisation (from its estimates of each one's inverse mass, the leg
+    body's for the contact, the stroke joint's for the other), the forces are (A + R)^-1 times
+    the reference accelerations. The contact's damper force at a strike, when the stroke
+    constraint is still at rest, is [(A + R)^-1]_00 B v, where an ideal one is M B v: so it
+    acts q = [(A + R)^-1]_00 / (d M) times as strongly as solref says for the whole robot's
+    mass M. A light leg under a heavy body makes A nearly singular, and R then matters (q =
+    0.80 for the hard contact at m^ = 20); for a foot's soft contact q is 3 m_l / M nearly.
+    """
+    m_l, m_b = leg_mass, body_mass
+    total = m_l + m_b
+    a_leg, a_cross, a_stroke = 1.0 / m_l, -1.0 / m_l, total / (m_b * m_l)
+    r_contact = (1.0 - impedance) / impedance * a_leg / 3.0  # the body's mean of three axes
+    r_stroke = (1.0 - CONSTRAINT_IMPEDANCE) / CONSTRAINT_IMPEDANCE * a_stroke
+    det = (a_leg + r_contact) * (a_stroke + r_stroke) - a_cross * a_cross
+    return (a_stroke + r_stroke) / det / (impedance * total)
 
 
 def solref_for(effective_mass: float, stiffness: float, damping_ratio: float,
@@ -193,7 +291,8 @@ def build_spec(robot: RobotSpec, force_scale: float, timestep: float,
     inertia_scale = length ** 2  # the (unused) inertias: mass times length squared
     impedance = [CONSTRAINT_IMPEDANCE, CONSTRAINT_IMPEDANCE, 0.001, 0.5, 2.0]
     # the crouched robot, all of it, rests on the ground contact
-    ground_solref = contact_solref(m_b + m_l, r.stiffness, damping_ratio)
+    contact = GroundContact.of(r, robot, damping_ratio)
+    ground_solref = contact.crouched_solref(m_l, m_b)
     stop_solref = solref_for(r.reduced_mass, r.stiffness, damping_ratio)
 
     spec = mujoco.MjSpec()
@@ -217,7 +316,8 @@ def build_spec(robot: RobotSpec, force_scale: float, timestep: float,
     world = spec.worldbody
     world.add_geom(name="ground", type=mujoco.mjtGeom.mjGEOM_PLANE,
                    size=[50.0 * length, 50.0 * length, 0.1 * length],
-                   condim=1, solref=ground_solref, solimp=impedance, rgba=[0.75, 0.8, 0.85, 1])
+                   condim=1, solref=ground_solref, solimp=contact.solimp,
+                   rgba=[0.75, 0.8, 0.85, 1])
     world.add_light(name="sun", pos=[0.0, -2.0 * length, 4.0 * length], dir=[0.0, 0.5, -1.0])
     world.add_camera(name="side", pos=[0.0, -4.5 * length, 1.6 * length],
                      xyaxes=[1, 0, 0, 0, 0.2, 1])
@@ -231,7 +331,7 @@ def build_spec(robot: RobotSpec, force_scale: float, timestep: float,
     leg.add_joint(name="leg_z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0])
     leg.add_geom(name="foot", type=mujoco.mjtGeom.mjGEOM_SPHERE,
                  size=[foot, 0.0, 0.0], pos=[0.0, 0.0, foot], condim=1,
-                 solref=ground_solref, solimp=impedance, rgba=[0.55, 0.55, 0.6, 1])
+                 solref=ground_solref, solimp=contact.solimp, rgba=[0.55, 0.55, 0.6, 1])
     leg.add_geom(name="column", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
                  fromto=[0.0, 0.0, foot, 0.0, 0.0, length],
                  size=[max(radius, COLUMN_DRAWN_RADIUS * length), 0.0, 0.0], contype=0,

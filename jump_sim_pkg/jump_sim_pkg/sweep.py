@@ -28,7 +28,7 @@ from jump_sim_pkg import consistency
 from jump_sim_pkg.jump import Landing, SimConfig, Status, run_jump
 from jump_sim_pkg.report import sim_report
 from jump_sim_pkg.robot import RobotSpec
-from jump_sim_pkg.verdict import Tolerances, judge
+from jump_sim_pkg.verdict import TOLERANCE_NAMES, Tolerances, judge
 
 # Most rows one sweep may have: 100 000 jumps are about an hour on two cores (bench/). A larger
 # design space goes as several sweeps, or on a cluster of your own, in several sweeps.
@@ -148,7 +148,7 @@ class SweepSettings:
         except ValueError as error:
             field, _, reason = str(error).partition(": ")
             raise GridError(f"settings.{field}", reason) from None
-        for name in ("h_max", "jump_rate", "v_liftoff", "e_los"):
+        for name in TOLERANCE_NAMES:
             value = getattr(self.tolerances, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise GridError(f"tolerances.{name}", f"must be finite and >= 0, got {value!r}")
@@ -192,7 +192,8 @@ def _unliftable(point: DesignPoint, settings: SweepSettings) -> Optional[model.D
                                               point.leg_length, settings.constants)
     finite = all(math.isfinite(value) for key, value in design.scalar().items()
                  if key not in ("v_acc", "v_jum", "h_max", "t_acc", "power_peak",
-                                "specific_power", "P_land", "margin_landing"))  # NaN where it cannot lift: by definition
+                                "specific_power", "P_land", "P_land_locked",
+                                "margin_landing"))  # NaN where it cannot lift: by definition
     return design if finite and float(design.rho_act) > 0.0 and design.J_hat <= 0.0 else None
 
 
@@ -356,7 +357,7 @@ def _columns() -> tuple[Column, ...]:
               for name in GRID_FIELDS]
     design = [Column(q.key, q.unit, "design", q.key) for q in quantities.DESIGN
               if q.key in ("m_hat", "M", "d", "F", "F_hat", "P_buc", "P_str",
-                           "margin_stroke", "P_land", "margin_landing")]
+                           "margin_stroke", "P_land", "margin_landing", "P_land_locked")]
     checked = []
     for name, predicted, unit in (("h_max", "h_max", "m"), ("jump_rate", "J_hat", "-"),
                                   ("v_liftoff", "v_jum", "m/s"), ("e_los", "e_los", "-")):
@@ -366,7 +367,9 @@ def _columns() -> tuple[Column, ...]:
     loads = [Column("peak_leg_load_stroke", "N", "sim", "peak_leg_load_stroke"),
              Column("leg_load_margin_stroke", "-", "sim", "leg_load_margin_stroke"),
              Column("peak_leg_load_landing", "N", "sim", "peak_leg_load_landing"),
-             Column("leg_load_margin_landing", "-", "sim", "leg_load_margin_landing")]
+             Column("leg_load_margin_landing", "-", "sim", "leg_load_margin_landing"),
+             Column("stroke_load_rel_error", "-", "verdict", "stroke_load_rel_error"),
+             Column("landing_load_rel_error", "-", "verdict", "landing_load_rel_error")]
     outcome = [Column("status", "", "sim", "status"), Column("passed", "", "verdict", "passed"),
                Column("leg_load_ok", "", "verdict", "leg_load_ok"),
                Column("steps", "-", "sim", "steps"),

@@ -14,11 +14,22 @@ class Tolerances:
     jump_rate: float = 0.005
     v_liftoff: float = 0.005
     e_los: float = 0.005
+    # The loads' peaks: the push on rigid ground rings its contact up to 10.8 % over the
+    # quasi-static F + m_l g (m^ = 20, J^ = 0.05); the landings agree within 0.1 % on rigid
+    # ground and 1.5 % on feet down to a thirtieth of the leg's stiffness (docs/model.md).
+    stroke_load: float = 0.15
+    landing_load: float = 0.02
 
+
+TOLERANCE_NAMES = tuple(f.name for f in dataclasses.fields(Tolerances))
 
 # (name, predicted key in the design dict, measured key in the result dict)
 CHECKS = [("h_max", "h_max", "h_max"), ("jump_rate", "J_hat", "jump_rate"),
-          ("v_liftoff", "v_jum", "v_liftoff"), ("e_los", "e_los", "e_los")]
+          ("v_liftoff", "v_jum", "v_liftoff"), ("e_los", "e_los", "e_los"),
+          ("stroke_load", "P_str", "peak_leg_load_stroke")]
+# The landing's prediction by landing mode (a result's settings.landing_mode); none: no check.
+LANDING_PREDICTIONS = {"brake": "P_land", "locked": "P_land_locked"}
+LANDING_CHECK = ("landing_load", "peak_leg_load_landing")
 
 
 def relative_error(measured: float, predicted: float) -> float:
@@ -38,7 +49,15 @@ def judge(design: dict, result: dict, tolerances: Tolerances) -> dict:
     """
     verdict: dict = {"passed": True, "missing": False}
     failures, figures = [], []
-    for name, predicted_key, measured_key in CHECKS:
+    checks = list(CHECKS)
+    landing = result.get("settings", {}).get("landing_mode", "none")
+    if landing in LANDING_PREDICTIONS:
+        checks.append((LANDING_CHECK[0], LANDING_PREDICTIONS[landing], LANDING_CHECK[1]))
+    else:  # no landing simulated: nothing to check, and the fields say so with zeros
+        verdict.update({f"predicted_{LANDING_CHECK[0]}": 0.0, f"measured_{LANDING_CHECK[0]}": 0.0,
+                        f"{LANDING_CHECK[0]}_rel_error": 0.0,
+                        f"{LANDING_CHECK[0]}_tolerance": tolerances.landing_load})
+    for name, predicted_key, measured_key in checks:
         predicted, measured = float(design[predicted_key]), float(result[measured_key])
         error = relative_error(measured, predicted)
         tolerance = getattr(tolerances, name)

@@ -11,8 +11,8 @@ from numpy.testing import assert_allclose
 
 from jump_design_pkg import model
 from jump_sim_pkg.jump import (JumpSimulation, Landing, Phase, SimConfig, Status, run_jump)
-from jump_sim_pkg.robot import (CONSTRAINT_IMPEDANCE, CONTACT_MASS_RATIO, RobotSpec,
-                                contact_solref)
+from jump_sim_pkg.robot import (CONSTRAINT_IMPEDANCE, CONTACT_MASS_RATIO, FOOT_IMPEDANCE,
+                                GroundContact, RobotSpec)
 
 
 robot_of = RobotSpec.of_design
@@ -270,13 +270,10 @@ def test_mujoco_constraints_have_the_leg_stiffness_at_any_damping(damping_ratio)
                      int(mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS)}
 
 
-@pytest.mark.parametrize("zeta", [0.05, 0.2])
-def test_a_contact_has_the_spring_and_damping_ratio_asked_for(zeta):
-    # A mass on the sim's kind of contact (its impedance) rings about its rest: the period and
-    # the log decrement of its first swings are the stiffness and damping ratio it really has.
-    stiffness, mass, dt = 1000.0, 1.0, 2e-5  # any units; the swing settles within 20 s
-    impedance = [CONSTRAINT_IMPEDANCE, CONSTRAINT_IMPEDANCE, 0.001, 0.5, 2.0]
-    solref = contact_solref(mass, stiffness, zeta)
+def _mass_on_a_contact(contact: GroundContact, mass: float, dt: float):
+    """A mass on a slide joint above a plane, both geoms with this contact, gravity 1."""
+    solref = contact.solref(mass, 0.0, stroke_held=False)  # one body: the leg alone
+    impedance = contact.solimp
     spec = mujoco.MjSpec()
     spec.option.timestep, spec.option.gravity = dt, [0.0, 0.0, -1.0]
     spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[1.0, 1.0, 0.1], condim=1,
@@ -287,7 +284,17 @@ def test_a_contact_has_the_spring_and_damping_ratio_asked_for(zeta):
     body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.1, 0.0, 0.0], condim=1,
                   solref=solref, solimp=impedance)
     model = spec.compile()
-    data = mujoco.MjData(model)
+    return model, mujoco.MjData(model)
+
+
+@pytest.mark.parametrize("impedance", [CONSTRAINT_IMPEDANCE, FOOT_IMPEDANCE])
+@pytest.mark.parametrize("zeta", [0.05, 0.2])
+def test_a_contact_has_the_spring_and_damping_ratio_asked_for(zeta, impedance):
+    # A mass on the sim's kinds of contact (the column's hard one, the foot's pad) rings about
+    # its rest: the period and the log decrement of its first swings are the stiffness and
+    # damping ratio it really has.
+    stiffness, mass, dt = 1000.0, 1.0, 2e-5  # any units; the swing settles within 20 s
+    model, data = _mass_on_a_contact(GroundContact(stiffness, zeta, impedance), mass, dt)
     heights = []
     for _ in range(1_000_000):
         mujoco.mj_step(model, data)
@@ -302,6 +309,21 @@ def test_a_contact_has_the_spring_and_damping_ratio_asked_for(zeta):
     omega = 2.0 * math.pi / ((second - first) * dt) / math.sqrt(1.0 - measured_zeta ** 2)
     assert measured_zeta == pytest.approx(zeta, rel=1e-3)
     assert mass * omega ** 2 == pytest.approx(stiffness, rel=1e-3)
+
+
+def test_a_foot_pad_deflects_under_its_load_as_a_spring_and_the_hard_contact_does_not():
+    # What a pad stores during the push is F^2 / 2k only if it sinks F / k under F: the foot's
+    # contact (FOOT_IMPEDANCE) does; the column's hard contact passes most of a load straight
+    # into the ground (robot.py), sinking a hundredth as far.
+    stiffness, mass, dt = 1000.0, 1.0, 2e-4
+    sunk = {}
+    for impedance in (FOOT_IMPEDANCE, CONSTRAINT_IMPEDANCE):
+        model_, data = _mass_on_a_contact(GroundContact(stiffness, 1.0, impedance), mass, dt)
+        for _ in range(50_000):  # 10 s, 50 time constants
+            mujoco.mj_step(model_, data)
+        sunk[impedance] = -float(data.qpos[0])
+    assert sunk[FOOT_IMPEDANCE] == pytest.approx(mass * 1.0 / stiffness, rel=1e-3)
+    assert sunk[CONSTRAINT_IMPEDANCE] < 0.02 * sunk[FOOT_IMPEDANCE]
 
 
 def test_a_slow_paced_run_is_cancelled_at_once_and_too_slow_a_pace_is_refused():

@@ -6,13 +6,14 @@ import pytest
 
 from jump_sim_pkg.verdict import Tolerances, judge, relative_error
 
-DESIGN = {"h_max": 0.092, "J_hat": 0.92, "v_jum": 1.3435, "e_los": 0.6552, "P_buc": 2.17e-1}
+DESIGN = {"h_max": 0.092, "J_hat": 0.92, "v_jum": 1.3435, "e_los": 0.6552, "P_buc": 2.17e-1,
+          "P_str": 0.04, "P_land": 0.1, "P_land_locked": 0.15}
 
 
-def result(**changes):
+def result(landing="brake", **changes):
     base = {"status": 0, "message": "ok", "h_max": 0.092, "jump_rate": 0.92,
             "v_liftoff": 1.3435, "e_los": 0.6552, "peak_leg_load_stroke": 0.04,
-            "peak_leg_load_landing": 0.1}
+            "peak_leg_load_landing": 0.1, "settings": {"landing_mode": landing}}
     base.update(changes)
     return base
 
@@ -40,16 +41,37 @@ def test_unfinished_simulation_fails_with_its_reason():
     assert not verdict["passed"] and "diverged" in verdict["reason"]
 
 
+def test_each_load_is_judged_against_its_prediction_for_the_landing_simulated():
+    assert judge(DESIGN, result(peak_leg_load_landing=0.1 * 1.019), Tolerances())["passed"]
+    off = judge(DESIGN, result(peak_leg_load_landing=0.1 * 1.03), Tolerances())
+    assert not off["passed"] and "landing_load" in off["reason"].split("FAIL: ")[1]
+    assert off["predicted_landing_load"] == 0.1 and off["landing_load_tolerance"] == 0.02
+    # a locked landing is judged against the whole robot's strike, not the leg's
+    locked = judge(DESIGN, result("locked", peak_leg_load_landing=0.15), Tolerances())
+    assert locked["passed"] and locked["predicted_landing_load"] == 0.15
+    assert not judge(DESIGN, result("locked"), Tolerances())["passed"]
+    # no landing simulated: nothing to judge there, and no NaN in the fields
+    alone = judge(DESIGN, result("none", peak_leg_load_landing=0.0), Tolerances())
+    assert alone["passed"] and alone["landing_load_rel_error"] == 0.0
+    assert "landing_load" not in alone["reason"]
+    ringing = judge(DESIGN, result(peak_leg_load_stroke=0.04 * 1.2), Tolerances())
+    assert not ringing["passed"] and "stroke_load" in ringing["reason"]
+    assert judge(DESIGN, result(peak_leg_load_stroke=0.04 * 1.2),
+                 Tolerances(stroke_load=0.25))["passed"]
+
+
 def test_leg_overload_is_a_separate_finding():
-    verdict = judge(DESIGN, result(peak_leg_load_landing=5.0), Tolerances())
+    overloaded = {**DESIGN, "P_land": 5.0}  # predicted, and measured so
+    verdict = judge(overloaded, result(peak_leg_load_landing=5.0), Tolerances())
     assert verdict["passed"] and not verdict["leg_load_ok"]
     assert verdict["leg_load_margin_landing"] == pytest.approx(0.217 / 5.0)
     assert verdict["reason"].startswith("LEG FAILS at landing: P_buc = 0.217 N")
     assert "; PASS: h_max" in verdict["reason"]  # the physics' finding, said second
-    pushed = judge(DESIGN, result(peak_leg_load_stroke=1.0, peak_leg_load_landing=5.0),
+    pushed = judge({**overloaded, "P_str": 1.0},
+                   result(peak_leg_load_stroke=1.0, peak_leg_load_landing=5.0),
                    Tolerances())
     assert pushed["reason"].startswith("LEG FAILS during the push and at landing")
-    unread = judge(DESIGN, result(peak_leg_load_landing=math.nan), Tolerances())
+    unread = judge(overloaded, result(peak_leg_load_landing=math.nan), Tolerances())
     assert not unread["leg_load_ok"] and unread["reason"].startswith("LEG FAILS at landing")
 
 
