@@ -152,11 +152,25 @@ def test_an_overloaded_leg_is_flagged_and_strict_sizing_holds_it(design_client):
     assert not unknown.success and "sizing" in unknown.message
 
 
+def test_the_service_solves_the_stiffest_foot_and_refuses_a_leg_no_foot_saves(design_client):
+    footed = design_client.design(request(jump_rate=0.92, leg_length=0.1, mass_rate=1.9,
+                                          solve_foot=True))
+    assert footed.success, footed.message
+    d = footed.design
+    assert 0.0 < d.constants.k_foot < d.leg_axial_stiffness
+    assert abs(d.landing_load_margin - 1.0) < 1e-9 and list(d.limits_broken) == []
+    assert d.contact_stiffness < d.constants.k_foot and "WARNING" not in footed.message
+    hopeless = design_client.design(request(jump_rate=3.0, leg_length=0.01, mass_rate=0.2,
+                                            solve_foot=True))
+    assert not hopeless.success and hopeless.message.startswith("solve_foot: no foot keeps")
+
+
 @pytest.mark.parametrize("args", [
     ("--jump-rate", "0.92", "--leg-length", "0.1", "--mass-rate", "1.9"),
     ("--jump-rate", "3", "--leg-length", "0.01", "--mass-rate", "0.2", "--sizing", "strict",
      "--set", "k_saf=1.2", "--set", "E=6.9e10"),
     ("--force-mass-rate", "6.44", "--leg-length", "1"),
+    ("--jump-rate", "0.92", "--leg-length", "2", "--solve-foot", "--set", "zeta_foot=0.5"),
 ])
 def test_jumpctl_design_in_process_gives_the_service_s_numbers(start_stack, args):
     start_stack(nodes=("design_node",))

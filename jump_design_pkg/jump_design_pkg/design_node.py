@@ -86,6 +86,8 @@ class DesignNode(Node):
                             f"m_hat = {msg.mass_rate:.6g}, M = {msg.total_mass:.6g} kg, "
                             f"F = {msg.force:.6g} N, F_hat = {msg.force_mass_rate:.6g}, "
                             f"{model.SIZINGS[msg.sizing]} sizing"
+                            + (f", foot k_foot = {msg.constants.k_foot:.6g} N/m"
+                               if msg.constants.k_foot > 0.0 else "")
                             + limits_warning(design))
         self._unpublished.append(msg)
         self._publish_guard.trigger()
@@ -103,7 +105,7 @@ def limits_warning(design: model.Design) -> str:
 
     named = "; ".join(times_p_buc(name) for name in broken)
     return (f"; WARNING: the leg buckles: {named} (sizing strict sizes the leg for every "
-            "load)")
+            "load; solve_foot gives it a foot for the landing)")
 
 
 def main(args=None) -> None:

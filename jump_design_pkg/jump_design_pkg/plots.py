@@ -1,4 +1,5 @@
-"""The paper's figures 4, 6, 7 and 8, drawn from the design library (matplotlib, no ROS)."""
+"""The paper's figures 4, 6, 7 and 8, and the strict sizing and the foot beyond it, drawn from
+the design library (matplotlib, no ROS)."""
 
 from __future__ import annotations
 
@@ -137,8 +138,60 @@ def _runs(x: np.ndarray, mask: np.ndarray):
         yield start, x[-1]
 
 
+def _sized(l: float, sizing: str, solve_foot: bool) -> model.Design:
+    return model.solve_design(l, jump_rate=J_PAPER, mass_rate=M_PAPER, c=PAPER,
+                              sizing=sizing, solve_foot=solve_foot)[0]
+
+
+def figure_sizing(path: pathlib.Path) -> None:
+    """Beyond the paper: the leg diameter d, the total mass M, the leg's margins and the solved
+    foot against l, for the paper's sizing and the strict one, on rigid ground and on the
+    stiffest foot that keeps the braked landing within P_buc (docs/model.md)."""
+    l = np.logspace(-2, 0, 25)  # [m]
+    runs = {("paper", False): [], ("strict", False): [], ("paper", True): [],
+            ("strict", True): []}
+    for key, designs in runs.items():
+        designs.extend(_sized(float(x), *key) for x in l)
+
+    def values(key, attr):
+        return np.array([float(getattr(d, attr)) for d in runs[key]])
+
+    fig, ((ax_d, ax_m), (ax_margin, ax_foot)) = plt.subplots(2, 2, figsize=(11, 8.5))
+    styles = {("paper", False): ("C0o-", "paper sizing (13)"),
+              ("strict", False): ("C3s-", "strict, rigid ground"),
+              ("strict", True): ("C2^--", "strict, on the solved foot (the paper's leg here)")}
+    for key, (style, label) in styles.items():
+        ax_d.loglog(l, values(key, "d"), style, ms=3, label=label)
+        ax_m.loglog(l, values(key, "M"), style, ms=3, label=label)
+    ax_d.set_ylabel("leg diameter d [m]")
+    ax_m.set_ylabel("total mass M [kg]")
+    for key, attr, style, label in (
+            (("paper", False), "margin_stroke", "C1-", "push, rigid ground"),
+            (("paper", True), "margin_stroke", "C1--", "push, on the solved foot"),
+            (("paper", False), "margin_landing", "C0-", "braked landing, rigid ground"),
+            (("paper", True), "margin_landing", "C2--", "braked landing, on the solved foot")):
+        ax_margin.loglog(l, values(key, attr), style, label=label)
+    ax_margin.axhline(1.0, color="k", lw=0.8, ls=":", label="P_buc = load")
+    ax_margin.set_ylabel("margin P_buc / load, paper's leg [-]")
+    k_foot = np.array([d.constants.k_foot for d in runs[("paper", True)]])
+    ax_foot.loglog(l, k_foot, "C2o-", ms=3, label="k_foot [N/m]")
+    ax_foot.loglog(l, k_foot / values(("paper", True), "k_leg"), "C4s-", ms=3,
+                   label="k_foot / k_leg [-]")
+    ax_foot.set_ylabel("the stiffest foot that holds")
+    for ax in (ax_d, ax_m, ax_margin, ax_foot):
+        ax.set_xlabel("leg length l [m]")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+    fig.suptitle(f"The leg sized for its loads (J = {J_PAPER}, m^ = {M_PAPER}, Table II, "
+                 "k_saf = 1)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 FIGURES = {"fig4_diameter_mass.png": figure_4, "fig6_loss_coefficient.png": figure_6,
-           "fig7_force_at_fixed_jump.png": figure_7, "fig8_jump_at_fixed_force.png": figure_8}
+           "fig7_force_at_fixed_jump.png": figure_7, "fig8_jump_at_fixed_force.png": figure_8,
+           "sizing_diameter_mass_foot.png": figure_sizing}
 
 
 def write_all(out_dir: str) -> list[pathlib.Path]:

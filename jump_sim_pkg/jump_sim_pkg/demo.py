@@ -57,6 +57,21 @@ def main(argv=None) -> int:
             f"{float(design.margin_landing):.3g}" for design in (paper, strict)))
     print("  (the landing binds: on rigid ground a leg that survives it is 7-22 times thicker; "
           "the robot keeps its J^ and F^ and grows)")
+    print("Or the paper's leg on a foot: the stiffest pad that keeps the braked landing within "
+          "P_buc (--solve-foot), and its landing simulated:")
+    from jump_sim_pkg.jump import Landing, SimConfig, run_jump
+    from jump_sim_pkg.robot import RobotSpec
+    for l in LEG_LENGTHS:
+        footed = model.solve_design(l, jump_rate=0.92, mass_rate=1.9, solve_foot=True)[0]
+        out = run_jump(RobotSpec.of_design(footed), SimConfig(landing=Landing.BRAKE,
+                                                              sample_period=0.0))
+        k_foot = footed.constants.k_foot
+        print(f"  l = {l:g} m: k_foot {k_foot:.4g} N/m ({k_foot / float(footed.k_leg):.3g} k_leg),"
+              f" predicted landing {float(footed.P_land):.4g} N = "
+              f"{float(footed.P_land / footed.P_buc):.4f} P_buc; simulated "
+              f"{out.peak_leg_load_landing:.4g} N = "
+              f"{out.peak_leg_load_landing / float(footed.P_buc):.4f} P_buc, h_max "
+              f"{100 * (out.h_max / float(footed.h_max) - 1):+.2f} % against (21)")
     from jump_sim_pkg.sweep import summary
     from jump_sim_pkg.sweep_figures import write_figure
     path, fig_rows = write_figure(5, FIGURE_DIR)

@@ -83,6 +83,8 @@ def judge(design: dict, result: dict, tolerances: Tolerances) -> dict:
     elif failures:
         verdict["passed"] = False
         verdict["reason"] = "FAIL: " + "; ".join(failures)
+        if float(design.get("k_foot", 0.0)) > 0.0:
+            verdict["reason"] += FOOT_NOTE
     else:
         verdict["reason"] = "PASS: " + "; ".join(figures)
     if legs and leg_ok:
@@ -95,6 +97,10 @@ def judge(design: dict, result: dict, tolerances: Tolerances) -> dict:
 
 
 PHASE_WORDS = {"stroke": "during the push", "landing": "at landing"}
+# Said with a failed prediction on a foot: the paper's h_max, and the landing load at its
+# lift-off speed, do not count what a soft pad keeps of the push (docs/model.md, "a foot").
+FOOT_NOTE = (" (on a foot: its pad keeps some of the push's energy, which (21) does not count;"
+             " a soft foot lowers h_max and the landing load)")
 
 
 def leg_fails(verdict: dict) -> list[str]:

@@ -84,22 +84,23 @@ def test_landing_load_is_the_damped_contact_struck_by_the_landing_mass(landing):
         assert out.t_apex < out.t_touchdown < out.t_settled
         v_land = math.sqrt(2.0 * design.constants.g * out.h_max)  # from the apex, in free fall
         expected = 2.0 * v_land * math.sqrt(stiffness * mass)
-        # locked, the body strikes through its stop spring, a two-mass impact that this one-mass
-        # figure only approximates (2.4 % here at m^ = 1.9, 20 % at m^ = 20; docs/model.md)
-        tolerance = 0.03 if landing == Landing.LOCKED else 0.01
-        assert abs(out.peak_leg_load_landing / expected - 1.0) < tolerance, (stiffness, expected)
+        # (the weight and the brake add a few percent of this, which the library's figure has)
+        assert abs(out.peak_leg_load_landing / expected - 1.0) < 0.01, (stiffness, expected)
 
 
 @pytest.mark.parametrize("l, m_hat, j_hat", [(0.01, 0.2, 3.0), (0.01, 20.0, 0.05),
                                              (2.0, 0.2, 0.05), (2.0, 20.0, 3.0),
                                              (0.1, 1.9, 0.92)])
-def test_the_braked_landing_load_is_the_design_library_s_prediction(l, m_hat, j_hat):
-    # model.Design.P_land, 2 v_jum sqrt(k_leg m_l) + F + m_l g: measured within 0.02 % of it
-    # over l 1 cm-2 m, m^ 0.2-20, J^ 0.05-3 (the design's v_jum, not the measured one)
+def test_both_landing_loads_are_the_design_library_s_predictions(l, m_hat, j_hat):
+    # model.Design.P_land, 2 v_jum sqrt(k_leg m_l) + F + m_l g, and P_land_locked, 2 v_jum
+    # sqrt(k_leg M) + M g: measured within 0.02 % and 0.07 % of them over l 1 cm-2 m, m^
+    # 0.2-20, J^ 0.05-3 (the design's v_jum, not the measured one)
     design = model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat)[0]
-    out = run_jump(robot_of(design), SimConfig(landing=Landing.BRAKE, sample_period=0.0))
-    assert out.status == Status.OK, out.message
-    assert abs(out.peak_leg_load_landing / float(design.P_land) - 1.0) < 1e-3
+    for landing, predicted in ((Landing.BRAKE, design.P_land),
+                               (Landing.LOCKED, design.P_land_locked)):
+        out = run_jump(robot_of(design), SimConfig(landing=landing, sample_period=0.0))
+        assert out.status == Status.OK, out.message
+        assert abs(out.peak_leg_load_landing / float(predicted) - 1.0) < 1e-3, landing
 
 
 @pytest.mark.parametrize("landing", [Landing.LOCKED, Landing.BRAKE])

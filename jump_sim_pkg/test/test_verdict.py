@@ -81,3 +81,11 @@ def test_degenerate_prediction_fails_instead_of_crashing():
     assert not verdict["passed"] and not verdict["leg_load_ok"]
     assert math.isinf(verdict["h_max_rel_error"])
     assert relative_error(float("nan"), 1.0) == math.inf
+
+
+def test_a_failed_prediction_on_a_foot_says_what_the_foot_does():
+    footed = {**DESIGN, "k_foot": 100.0}
+    low = judge(footed, result(h_max=0.092 * 0.98), Tolerances())
+    assert not low["passed"] and "on a foot" in low["reason"]
+    assert "on a foot" not in judge(DESIGN, result(h_max=0.092 * 0.98), Tolerances())["reason"]
+    assert "on a foot" not in judge(footed, result(), Tolerances())["reason"]
