@@ -27,7 +27,9 @@ def launched_nodes() -> list[dict]:
     for call in ast.walk(ast.parse(LAUNCH_FILE.read_text())):
         if isinstance(call, ast.Call) and getattr(call.func, "id", None) == "Node":
             args = {kw.arg: kw.value for kw in call.keywords}
-            tables = getattr(args.get("parameters"), "elts", [])  # a list of dicts
+            # a list of dicts, and the params file (a launch argument)
+            tables = [table for table in getattr(args.get("parameters"), "elts", [])
+                      if isinstance(table, ast.Dict)]
             params = [ast.literal_eval(key) for table in tables for key in table.keys]
             nodes.append({key: ast.literal_eval(args[key])
                           for key in ("package", "executable", "name")} | {"params": params})
@@ -69,3 +71,43 @@ def _check_declared(nodes: list[dict]) -> None:
                 built.destroy_node()
     finally:
         rclpy.try_shutdown()
+
+
+def test_the_launch_file_s_params_file_is_read_as_jumpctl_up_reads_it(tmp_path):
+    from jump_sim_pkg.stack import load_params_file
+
+    template = LAUNCH_FILE.parents[1] / "config" / "stack_params.yaml"
+    assert "params_file" in LAUNCH_FILE.read_text() and template.exists()
+    assert load_params_file(str(template)) == {name: {"use_sim_time": False}
+                                               for name in NODE_CLASSES}
+    mine = tmp_path / "mine.yaml"
+    mine.write_text("/**:\n  ros__parameters:\n    e: 6.9e10\n"
+                    "sim_node:\n  ros__parameters:\n    joint_state_rate: 100\n"
+                    "    landing_mode: locked\n")
+    assert load_params_file(str(mine)) == {"design_node": {"e": 6.9e10},
+                                           "sim_node": {"joint_state_rate": 100.0,
+                                                        "landing_mode": "locked"}}
+    for text, named in [("simnode:\n  ros__parameters: {x: 1}\n", "unknown node 'simnode'"),
+                        ("sim_node:\n  ros__parameters: {joint_rate: 1.0}\n", "joint_rate"),
+                        ("sim_node:\n  ros__parameters: {landing_mode: soft}\n", "landing_mode"),
+                        ("sim_node:\n  ros__parameters: {auto_simulate: 3}\n", "auto_simulate"),
+                        ("sim_node: [1, 2]\n", "ros__parameters"), ("a: [\n", "mine.yaml"),
+                        ("/**:\n  ros__parameters: {typo: 1.0}\n", "typo")]:
+        mine.write_text(text)
+        try:
+            load_params_file(str(mine))
+        except ValueError as error:
+            assert named in str(error), (text, error)
+        else:
+            raise AssertionError(f"accepted: {text!r}")
+
+
+def test_jumpctl_up_refuses_a_bad_params_file_before_it_starts_anything(tmp_path):
+    from conftest import run_jumpctl
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("sim_node:\n  ros__parameters: {landing_mode: soft}\n")
+    refused = run_jumpctl("up", "--params-file", str(bad), timeout=30.0)
+    assert refused.returncode == 2 and "landing_mode" in refused.stderr, refused.stderr
+    missing = run_jumpctl("up", "--params-file", str(tmp_path / "none.yaml"), timeout=30.0)
+    assert missing.returncode == 2 and "none.yaml" in missing.stderr, missing.stderr

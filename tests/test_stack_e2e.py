@@ -403,17 +403,28 @@ def test_monitor_ignores_phase_events_that_arrive_after_the_result(start_stack, 
         assert time.monotonic() < deadline, "the new run's missing result was not reported"
 
 
-def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client):
+def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client, tmp_path):
     import os
     import pathlib
     import signal
     import subprocess
 
     root = pathlib.Path(__file__).resolve().parents[1]
-    up = subprocess.Popen([str(root / "jumpctl"), "up"], stdout=subprocess.DEVNULL,
-                          stderr=subprocess.DEVNULL, start_new_session=True)
+    params = tmp_path / "stack.yaml"  # the launch file's format; --param overrides it
+    params.write_text("monitor_node:\n  ros__parameters:\n    landing_load_tolerance: 0.03\n"
+                      "    h_max_tolerance: 0.02\n")
+    up = subprocess.Popen([str(root / "jumpctl"), "up", "--params-file", str(params),
+                           "--param", "monitor_node:h_max_tolerance=0.01"],
+                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                          start_new_session=True)
     try:
         assert stack_client.stack_ready(READY), "jumpctl up did not bring the stack up"
+        getter = stack_client.node.create_client(GetParameters, "/monitor_node/get_parameters")
+        assert getter.wait_for_service(timeout_sec=10.0)
+        answer = getter.call_async(GetParameters.Request(
+            names=["landing_load_tolerance", "h_max_tolerance"]))
+        assert stack_client.wait(answer, 10.0)
+        assert [v.double_value for v in answer.result().values] == [0.03, 0.01]
         children = subprocess.run(["pgrep", "-P", str(up.pid)], capture_output=True,
                                   text=True).stdout.split()
         assert len(children) == 4, children  # design, sim, monitor and sweep node processes
@@ -428,3 +439,47 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client)
         if up.poll() is None:
             os.killpg(up.pid, signal.SIGKILL)
             up.wait()
+
+
+def test_the_robot_is_described_and_drawn_for_rviz_on_the_sim_clock(start_stack, stack_client):
+    import mujoco
+    from std_msgs.msg import String
+    from visualization_msgs.msg import Marker, MarkerArray
+    from jump_design_pkg.wire import MARKERS_QOS, ROBOT_DESCRIPTION_QOS
+
+    start_stack()
+    assert stack_client.stack_ready(READY)
+    descriptions, arrays, states = [], [], []
+    node = stack_client.node
+    node.create_subscription(String, "/robot_description", descriptions.append,
+                             ROBOT_DESCRIPTION_QOS)
+    node.create_subscription(MarkerArray, "/jump/markers", arrays.append, MARKERS_QOS)
+    node.create_subscription(JumpState, "/jump/state", states.append, SENSOR_STATE)
+    time.sleep(1.0)  # let the new subscriptions match
+    d = design(stack_client, l=0.1)
+    result = stack_client.simulate(d, SimSettings())
+    assert result.success, result.message
+    deadline = time.monotonic() + 5.0
+    while not descriptions and time.monotonic() < deadline:
+        time.sleep(0.05)
+    # the URDF of the robot that jumped, read back by MuJoCo's URDF reader
+    urdf = mujoco.MjModel.from_xml_string(descriptions[-1].data)
+    assert abs(urdf.body("leg").mass[0] / d.leg_mass - 1.0) < 1e-9
+    assert abs(urdf.body("body").mass[0] / d.body_mass - 1.0) < 1e-9
+    assert {urdf.joint(i).name for i in range(urdf.njnt)} == {"leg_z", "stroke"}
+    # the markers: leg and body in `world`, on the state stream's clock, rising with the jump
+    assert len(arrays) > 10
+    stamp = lambda h: h.stamp.sec + 1e-9 * h.stamp.nanosec  # noqa: E731
+    leg = [a.markers[0] for a in arrays]
+    body = [a.markers[1] for a in arrays]
+    assert {m.type for m in leg} == {Marker.CYLINDER} and {m.type for m in body} == {Marker.CUBE}
+    assert {m.header.frame_id for m in leg + body} == {"world"}
+    times = [stamp(m.header) for m in leg]
+    assert all(b > a for a, b in zip(times, times[1:]))
+    ours = [stamp(s.header) for s in states if s.design_id == d.design_id]
+    assert ours and ours[0] - 1e-9 <= times[0] and times[-1] <= ours[-1] + 1e-9
+    assert abs(leg[0].scale.z / d.leg_length - 1.0) < 1e-12
+    rise = max(m.pose.position.z for m in leg) - leg[0].pose.position.z
+    assert rise > 0.5 * d.predicted_h_max
+    assert all(b.pose.position.z > l.pose.position.z + 0.5 * d.leg_length
+               for l, b in zip(leg, body))

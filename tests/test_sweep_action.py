@@ -30,11 +30,14 @@ def test_a_sweep_goal_reports_each_row_and_the_monitor_judges_every_one(start_st
     assert result is not None and result.success, result
     assert (result.rows_total, result.rows_done, result.rows_passed) == (4, 4, 2)
     # feedback is a topic of its own, reliable but not ordered with the result's service
+    # (at most every 0.1 s, sweep_node.FEEDBACK_PERIOD, and with the last row)
     deadline = time.monotonic() + 5.0
-    while len(feedback) < 4 and time.monotonic() < deadline:
+    while (not feedback or feedback[-1].rows_done < 4) and time.monotonic() < deadline:
         time.sleep(0.05)
-    assert [f.rows_done for f in feedback] == [1, 2, 3, 4]
+    done = [f.rows_done for f in feedback]
+    assert done[0] >= 1 and done[-1] == 4 and all(b > a for a, b in zip(done, done[1:]))
     assert feedback[-1].rows_failed == 2 and feedback[-1].rows_total == 4
+    assert feedback[-1].last_result.design_id == result.results[-1].design_id
     statuses = [r.status for r in result.results]
     assert statuses == [JumpResult.STATUS_OK, JumpResult.STATUS_REJECTED] * 2
     assert "mass_rate" in result.results[1].message

@@ -39,3 +39,8 @@ ACTION_REQUESTS = _reliable(MAX_REQUESTS_IN_FLIGHT, DurabilityPolicy.VOLATILE)
 
 # High-rate state streams (JumpState, JointState): the newest sample is what counts.
 SENSOR_STATE = qos_profile_sensor_data
+
+# Markers of the robot for RViz and Foxglove: reliable, as their displays subscribe by default
+# (a best-effort publisher would match none of them); a short history, since only the latest
+# pose matters.
+MARKERS = _reliable(10, DurabilityPolicy.VOLATILE)

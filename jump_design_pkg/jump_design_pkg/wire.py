@@ -1,8 +1,8 @@
 """The stack's wire contract: every topic, service and action name beside its QoS, in one
 place that nodes and clients import (a node never imports another node for a name)."""
 
-from jump_design_pkg.qos import (ACTION_REQUESTS, KEPT_RESULTS, KEPT_VERDICTS, LATCHED_DESIGN, PHASE_EVENTS,
-                                 RELIABLE_EVENTS, SENSOR_STATE)
+from jump_design_pkg.qos import (ACTION_REQUESTS, KEPT_RESULTS, KEPT_VERDICTS, LATCHED_DESIGN,
+                                 MARKERS, PHASE_EVENTS, RELIABLE_EVENTS, SENSOR_STATE)
 
 # The service (rclpy's default QoS for services) and the actions.
 DESIGN_SERVICE = "/jump/compute_design"  # jump_msgs_defs/srv/ComputeDesign
@@ -22,6 +22,10 @@ VERDICT_TOPIC, VERDICT_QOS = "/jump/verdict", KEPT_VERDICTS  # msg/JumpVerdict
 JOINT_STATES_TOPIC, JOINT_STATES_QOS = "/joint_states", SENSOR_STATE  # sensor_msgs/JointState
 CLOCK_TOPIC, CLOCK_QOS = "/clock", SENSOR_STATE  # rosgraph_msgs/Clock
 DIAGNOSTICS_TOPIC, DIAGNOSTICS_QOS = "/diagnostics", RELIABLE_EVENTS  # diagnostic_msgs
+# The robot of the run under way, as URDF (std_msgs/String), kept for a late subscriber as
+# robot_state_publisher keeps its own; and drawn, leg and body (visualization_msgs/MarkerArray).
+ROBOT_DESCRIPTION_TOPIC, ROBOT_DESCRIPTION_QOS = "/robot_description", LATCHED_DESIGN
+MARKERS_TOPIC, MARKERS_QOS = "/jump/markers", MARKERS
 
 # Design ids of a sweep's rows start with this: they are published on DESIGN_TOPIC with their
 # results, and a sim node in auto mode does not jump them again.

@@ -7,7 +7,7 @@
                  [--json]
   jumpctl sweep  --jump-rate V --leg-length V [--mass-rate V] [--workers N] [--out FILE.csv]
   jumpctl sweep  --figure 5|8 [--out DIR]
-  jumpctl up     [--auto]
+  jumpctl up     [--auto] [--param NODE:NAME=VALUE] [--params-file FILE.yaml]
   jumpctl plot   [--out DIR]
 
 `design` and `export` answer from the design library in this process (`design --service`: from
@@ -435,9 +435,11 @@ def _sweep_figure(args, scheduler: Optional[str]) -> int:
 
 
 def cmd_up(args) -> int:
-    from jump_sim_pkg.stack import parse_params, run_foreground
+    from jump_sim_pkg.stack import load_params_file, parse_params, run_foreground
     try:
-        params = parse_params(args.param)
+        params = load_params_file(args.params_file) if args.params_file else {}
+        for node, values in parse_params(args.param).items():  # --param over the file
+            params.setdefault(node, {}).update(values)
     except ValueError as error:
         raise Refused(str(error)) from None
     return run_foreground(args.auto, params)
@@ -533,6 +535,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("up", help="run the whole stack in the foreground until Ctrl-C")
     p.add_argument("--auto", action="store_true", help="simulate every design answered")
     p.add_argument("--param", action="append", default=[], metavar="NODE:NAME=VALUE")
+    p.add_argument("--params-file", metavar="FILE.yaml",
+                   help="ROS 2 parameters YAML (node names or /** with ros__parameters), as "
+                        "the launch file's params_file takes; --param items override it")
     p.set_defaults(func=cmd_up)
 
     p = sub.add_parser("plot", help="PNGs of the paper's figures 4, 6, 7 and 8")

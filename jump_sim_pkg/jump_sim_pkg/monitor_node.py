@@ -10,9 +10,9 @@ from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.node import Node
 
 from jump_design_pkg.convert import design_msg_to_dict
-from jump_design_pkg.wire import (DESIGN_QOS, DESIGN_TOPIC, DIAGNOSTICS_QOS,
-                                  DIAGNOSTICS_TOPIC, PHASE_QOS, PHASE_TOPIC, RESULT_QOS,
-                                  RESULT_TOPIC, VERDICT_QOS, VERDICT_TOPIC)
+from jump_design_pkg.wire import (DESIGN_QOS, DESIGN_TOPIC, DIAGNOSTICS_QOS, DIAGNOSTICS_TOPIC,
+                                  PHASE_QOS, PHASE_TOPIC, RESULT_QOS, RESULT_TOPIC,
+                                  SWEEP_ID_PREFIX, VERDICT_QOS, VERDICT_TOPIC)
 from jump_design_pkg.runtime import run_node
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpResult, JumpState, JumpVerdict
@@ -148,15 +148,18 @@ class MonitorNode(Node):
         figures = [KeyValue(key=key, value=f"{value:.9g}" if isinstance(value, float) else str(value))
                    for key, value in values.items() if key != "reason"]
         status = DiagnosticStatus(level=level, name="jump_monitor: jump vs prediction",
-                                  message=verdict.reason[:200], hardware_id=design_id,
+                                  message=verdict.reason, hardware_id=design_id,
                                   values=figures)
         self._diag_pub.publish(DiagnosticArray(header=verdict.header, status=[status]))
         self._counts["judged"] += 1
         self._counts["passed" if verdict.passed else
                      "missing" if verdict.missing else "failed"] += 1
-        self._last = (level, f"last: design {design_id}: {verdict.reason[:150]}")
+        self._last = (level, f"last: design {design_id}: {verdict.reason}")
         # one call site per severity: rclpy refuses a call site that changes severity
-        if verdict.passed:
+        if verdict.passed and design_id.startswith(SWEEP_ID_PREFIX):
+            # a sweep's passing rows, hundreds a second: on /diagnostics, not in the log
+            self.get_logger().debug(f"design {design_id}: {verdict.reason}")
+        elif verdict.passed:
             self.get_logger().info(f"design {design_id}: {verdict.reason}")
         else:
             self.get_logger().warning(f"design {design_id}: {verdict.reason}")
@@ -169,7 +172,7 @@ class MonitorNode(Node):
         counts = {name: self._counts[name] for name in ("judged", "passed", "failed", "missing")}
         counts["awaited"] = len(self._deadlines)
         message = ", ".join(f"{value} {name}" for name, value in counts.items()) + f"; {last}"
-        status = DiagnosticStatus(level=level, name=SUMMARY_NAME, message=message[:200],
+        status = DiagnosticStatus(level=level, name=SUMMARY_NAME, message=message,
                                   hardware_id=self.get_name(),
                                   values=[KeyValue(key=k, value=str(v)) for k, v in counts.items()])
         array = DiagnosticArray(status=[status])

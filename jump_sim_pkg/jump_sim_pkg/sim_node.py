@@ -20,20 +20,24 @@ from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
 
 from jump_design_pkg.wire import (ACTION_QOS, CLOCK_QOS, CLOCK_TOPIC, DESIGN_QOS, DESIGN_TOPIC,
-                                  JOINT_STATES_QOS, JOINT_STATES_TOPIC, PHASE_QOS, PHASE_TOPIC,
-                                  RESULT_QOS, RESULT_TOPIC, SIMULATE_ACTION, STATE_QOS,
-                                  STATE_TOPIC, SWEEP_ID_PREFIX)
+                                  JOINT_STATES_QOS, JOINT_STATES_TOPIC, MARKERS_QOS,
+                                  MARKERS_TOPIC, PHASE_QOS, PHASE_TOPIC, RESULT_QOS,
+                                  RESULT_TOPIC, ROBOT_DESCRIPTION_QOS, ROBOT_DESCRIPTION_TOPIC,
+                                  SIMULATE_ACTION, STATE_QOS, STATE_TOPIC, SWEEP_ID_PREFIX)
 from jump_design_pkg.runtime import run_node
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
 
-from jump_sim_pkg import convert
+from jump_sim_pkg import convert, export
 from jump_sim_pkg.cdr import (ClockEncoder, JointStateEncoder, JumpStateEncoder,
                             split_stamp)
 from jump_sim_pkg.jump import Landing, Sample, SimConfig, Status, run_jump
+from jump_sim_pkg.markers import RobotMarkers
 from jump_sim_pkg.outcome import MIN_REAL_TIME_FACTOR
 from jump_sim_pkg.report import LANDING_NAMES
 
@@ -160,6 +164,32 @@ class _StatePublisher:
         self._samples_held = 0
 
 
+class _MarkerPublisher:
+    """The robot's MarkerArray (jump_sim_pkg.markers) on the JointState grid, while somebody
+    subscribes (counted as _StatePublisher counts its readers). Published as a message object:
+    a few per millisecond of sim time, and only for a viewer."""
+
+    def __init__(self, publisher, robot, offset: float, period: float) -> None:
+        self._pub = publisher
+        self._markers = RobotMarkers(robot)
+        self._offset = offset  # [s] sim time of the run's start
+        self._period = period  # [s] of sim time; 0 = with every sample
+        self._next = 0.0  # [s] sim time of the next array
+        self._until_check = 0  # samples until the readers are counted again
+        self._read = False
+
+    def publish(self, sample: Sample) -> None:
+        self._until_check -= 1
+        if self._until_check <= 0:
+            self._until_check = _StatePublisher.READER_CHECK_SAMPLES
+            self._read = self._pub.get_subscription_count() > 0
+        if sample.time >= self._next:
+            self._next = _next_on_grid(sample.time, self._period)
+            if self._read:
+                self._pub.publish(self._markers.update(sample,
+                                                       _stamp(self._offset + sample.time)))
+
+
 @dataclasses.dataclass
 class _Run:
     """One queued MuJoCo run: a goal's (with its feedback, cancel check and result future)
@@ -225,6 +255,9 @@ class SimNode(Node):
         self._state_pub = self.create_publisher(JumpState, STATE_TOPIC, STATE_QOS)
         self._phase_pub = self.create_publisher(JumpState, PHASE_TOPIC, PHASE_QOS)
         self._clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, CLOCK_QOS)
+        self._markers_pub = self.create_publisher(MarkerArray, MARKERS_TOPIC, MARKERS_QOS)
+        self._description_pub = self.create_publisher(String, ROBOT_DESCRIPTION_TOPIC,
+                                                      ROBOT_DESCRIPTION_QOS)
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RESULT_QOS)
         self._sim_clock = 0.0  # [s] sim time of all finished runs, so /clock never goes back
 
@@ -240,7 +273,8 @@ class SimNode(Node):
                                     result_timeout=RESULT_KEPT_FOR, **ACTION_QOS)
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, DESIGN_QOS)
         self.get_logger().info(f"serving {SIMULATE_ACTION}; publishing {STATE_TOPIC}, {PHASE_TOPIC}, "
-                               f"{RESULT_TOPIC}, /joint_states, /clock")
+                               f"{RESULT_TOPIC}, /joint_states, /clock, {MARKERS_TOPIC}, "
+                               f"{ROBOT_DESCRIPTION_TOPIC}")
 
     def _check_parameters(self, params) -> SetParametersResult:
         for param in params:
@@ -311,6 +345,14 @@ class SimNode(Node):
                                   1.0 / clock_rate if clock_rate > 0.0 else 0.0,
                                   1.0 / joint_rate if joint_rate > 0.0 else 0.0,
                                   STATE_BATCH if config.real_time_factor == 0.0 else 1)
+        markers = _MarkerPublisher(self._markers_pub, robot, offset,
+                                   1.0 / joint_rate if joint_rate > 0.0 else 0.0)
+        # the robot of this run, for RViz, robot_state_publisher and a recording
+        self._description_pub.publish(String(data=export.urdf(robot)))
+
+        def on_sample(sample: Sample) -> None:
+            streams.publish(sample)
+            markers.publish(sample)
 
         def on_phase(sample: Sample) -> None:
             streams.flush()  # the samples before a phase event go out before it
@@ -324,7 +366,7 @@ class SimNode(Node):
                 context=self.context)
 
         with streams:
-            outcome = run_jump(robot, config, streams.publish, on_phase, stop)
+            outcome = run_jump(robot, config, on_sample, on_phase, stop)
         self._sim_clock = offset + outcome.sim_time
         result = convert.result_msg(outcome, design)
         result.header.stamp = self.get_clock().now().to_msg()

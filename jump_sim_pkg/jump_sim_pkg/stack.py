@@ -123,6 +123,52 @@ def _typed(option: str, node: str, name: str, text: str):
     return value
 
 
+def load_params_file(path: str) -> dict[str, dict]:
+    """A ROS 2 parameters YAML file (what `ros2 launch jump_sim_pkg jump_stack.launch.py
+    params_file:=FILE` and `--ros-args --params-file FILE` take) as {node: {name: value}}:
+    top-level keys are node names or `/**` (every node), each with `ros__parameters`. Checked
+    as --param items are, before anything starts; ValueError names the file, the node, the
+    parameter and the reason."""
+    import yaml  # rclpy's own dependency
+
+    try:
+        with open(path, encoding="utf-8") as stream:
+            document = yaml.safe_load(stream)
+    except (OSError, yaml.YAMLError) as error:
+        raise ValueError(f"--params-file {path}: {error}") from None
+    if not isinstance(document, dict):
+        raise ValueError(f"--params-file {path}: expected NODE: {{ros__parameters: ...}}")
+    params: dict[str, dict] = {}
+    for key, section in document.items():
+        name = str(key).lstrip("/")
+        targets = list(NODES) if name == "**" else [name]
+        if name != "**" and name not in NODES:
+            raise ValueError(f"--params-file {path}: unknown node {key!r}; the nodes are "
+                             f"{', '.join(NODES)} (or /** for all)")
+        values = section.get("ros__parameters") if isinstance(section, dict) else None
+        if not isinstance(values, dict):
+            raise ValueError(f"--params-file {path}: {key}: expected ros__parameters: {{...}}")
+        for param, value in values.items():
+            if not any(param in {**NODE_PARAMETERS[node], **COMMON_PARAMETERS}
+                       for node in targets):
+                raise ValueError(f"--params-file {path}: {key}: no node has a parameter "
+                                 f"{param!r}")
+            for node in targets:
+                declared = {**NODE_PARAMETERS[node], **COMMON_PARAMETERS}
+                if param not in declared and name == "**":
+                    continue  # a wildcard's parameter is for the nodes that have it
+                text = str(value).lower() if isinstance(value, bool) else str(value)
+                typed = _typed(f"{path}: {key}: {param}: {value!r}", node, param, text)
+                # (PyYAML reads 6.9e10 as a string, where rcl's parser, which the nodes use,
+                # reads a number: a string that _typed takes as a number is one)
+                if isinstance(value, bool) != isinstance(typed, bool) or (
+                        isinstance(typed, str) and not isinstance(value, str)):
+                    raise ValueError(f"--params-file {path}: {key}: {param} is "
+                                     f"{declared[param].__name__}, got {value!r}")
+                params.setdefault(node, {})[param] = typed
+    return params
+
+
 def parse_params(items: list[str]) -> dict[str, dict]:
     """NODE:NAME=VALUE items into {node: {name: value}}, each value of the type its node
     declares; ValueError names the item and the reason (an unknown node or parameter, a value

@@ -34,6 +34,10 @@ from jump_sim_pkg.jump import Landing
 # design spaces: several goals, or `jumpctl sweep`, which holds no message of them.
 MAX_GOAL_ROWS = 10_000  # [-]
 RESULT_KEPT_FOR = 60.0  # [s] a finished goal's result waits for its client this long
+# Feedback goes out at most this often, and with the last row: a progress bar needs no more,
+# and a feedback message a row (each carrying its row's result and design) cost the sweep's
+# process and its client for every one of hundreds of rows a second.
+FEEDBACK_PERIOD = 0.1  # [s]
 
 
 class SweepNode(Node):
@@ -129,6 +133,7 @@ class SweepNode(Node):
             self.get_logger().warning(f"sweep refused: {error}")
             return SimulateSweep.Result(success=False, message=str(error)), "abort"
         feedback = SimulateSweep.Feedback(rows_total=len(points))
+        next_feedback = [0.0]  # [s] monotonic time the next feedback may go out
 
         def on_row(row: dict) -> None:
             if not rclpy.ok(context=self.context):  # shutting down: the sweep stops next
@@ -143,9 +148,12 @@ class SweepNode(Node):
             feedback.rows_done += 1
             feedback.rows_passed += passed
             feedback.rows_failed += not passed
-            feedback.last_result = result
-            feedback.last_verdict = verdict_msg(design.design_id, row["verdict"])
-            goal_handle.publish_feedback(feedback)
+            now = time.monotonic()
+            if now >= next_feedback[0] or feedback.rows_done == feedback.rows_total:
+                next_feedback[0] = now + FEEDBACK_PERIOD
+                feedback.last_result = result
+                feedback.last_verdict = verdict_msg(design.design_id, row["verdict"])
+                goal_handle.publish_feedback(feedback)
 
         self.get_logger().info(f"sweep of {len(points)} designs on "
                                f"{scheduler or (f'{workers} local workers' if workers else 'a local cluster')}")
