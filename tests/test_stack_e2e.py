@@ -447,14 +447,16 @@ def test_the_robot_is_described_and_drawn_for_rviz_on_the_sim_clock(start_stack,
     from visualization_msgs.msg import Marker, MarkerArray
     from jump_design_pkg.wire import MARKERS_QOS, ROBOT_DESCRIPTION_QOS
 
-    start_stack()
+    # at 50 Hz of sim time: an unpaced run is 30x real time, faster than a Python subscriber
+    # takes every message of a 1 kHz stream
+    start_stack(params={"sim_node": {"joint_state_rate": 50.0}})
     assert stack_client.stack_ready(READY)
-    descriptions, arrays, states = [], [], []
+    descriptions, arrays, phases = [], [], []
     node = stack_client.node
     node.create_subscription(String, "/robot_description", descriptions.append,
                              ROBOT_DESCRIPTION_QOS)
     node.create_subscription(MarkerArray, "/jump/markers", arrays.append, MARKERS_QOS)
-    node.create_subscription(JumpState, "/jump/state", states.append, SENSOR_STATE)
+    node.create_subscription(JumpState, "/jump/phase", phases.append, PHASE_EVENTS)
     time.sleep(1.0)  # let the new subscriptions match
     d = design(stack_client, l=0.1)
     result = stack_client.simulate(d, SimSettings())
@@ -476,7 +478,12 @@ def test_the_robot_is_described_and_drawn_for_rviz_on_the_sim_clock(start_stack,
     assert {m.header.frame_id for m in leg + body} == {"world"}
     times = [stamp(m.header) for m in leg]
     assert all(b > a for a, b in zip(times, times[1:]))
-    ours = [stamp(s.header) for s in states if s.design_id == d.design_id]
+    # within the run's phase events (reliable, kept): from CROUCHED to SETTLED
+    deadline = time.monotonic() + 5.0
+    while not any(p.design_id == d.design_id and p.phase == JumpState.PHASE_SETTLED
+                  for p in phases) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    ours = [stamp(p.header) for p in phases if p.design_id == d.design_id]
     assert ours and ours[0] - 1e-9 <= times[0] and times[-1] <= ours[-1] + 1e-9
     assert abs(leg[0].scale.z / d.leg_length - 1.0) < 1e-12
     rise = max(m.pose.position.z for m in leg) - leg[0].pose.position.z

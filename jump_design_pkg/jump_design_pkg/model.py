@@ -384,6 +384,7 @@ class Design:
     margin_design: np.ndarray  # P_buc / P [-]
     margin_stroke: np.ndarray  # P_buc / P_str [-]
     margin_landing: np.ndarray  # P_buc / P_land [-]
+    margin_landing_locked: np.ndarray  # P_buc / P_land_locked [-]
     k_leg: np.ndarray  # axial stiffness of the leg column E A / l [N/m]
     k_contact: np.ndarray  # stiffness of the ground contact, the leg in series with the foot [N/m]
     t_acc: np.ndarray  # stroke time [s]
@@ -433,6 +434,7 @@ def design_from_force(force: ArrayLike, m_hat: ArrayLike, l: ArrayLike,
         h_max=v_jum ** 2 / (2.0 * c.g), P=design_load, P_buc=p_buc, P_str=stroke_load,
         P_land=landing_load, P_land_locked=locked_load, margin_design=p_buc / design_load,
         margin_stroke=p_buc / stroke_load, margin_landing=p_buc / landing_load,
+        margin_landing_locked=p_buc / locked_load,
         k_leg=k_leg, k_contact=contact_stiffness(k_leg, c.k_foot), t_acc=v_acc / accel, power_peak=power_peak,
         energy=force * l_acc, specific_power=power_peak / m_act, constants=c)
 

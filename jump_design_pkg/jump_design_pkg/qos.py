@@ -41,6 +41,5 @@ ACTION_REQUESTS = _reliable(MAX_REQUESTS_IN_FLIGHT, DurabilityPolicy.VOLATILE)
 SENSOR_STATE = qos_profile_sensor_data
 
 # Markers of the robot for RViz and Foxglove: reliable, as their displays subscribe by default
-# (a best-effort publisher would match none of them); a short history, since only the latest
-# pose matters.
-MARKERS = _reliable(10, DurabilityPolicy.VOLATILE)
+# (a best-effort publisher would match none of them), with room for a burst of an unpaced run.
+MARKERS = _reliable(100, DurabilityPolicy.VOLATILE)

@@ -40,6 +40,8 @@ DESIGN = (
     Quantity("P_land_locked", "locked_landing_load", "N", "locked landing load"),
     Quantity("margin_stroke", "stroke_load_margin", "-", "margin P_buc / stroke load"),
     Quantity("margin_landing", "landing_load_margin", "-", "margin P_buc / landing load"),
+    Quantity("margin_landing_locked", "locked_landing_load_margin", "-",
+             "margin P_buc / locked landing load"),
     Quantity("k_leg", "leg_axial_stiffness", "N/m", "leg axial stiffness EA/l"),
     Quantity("k_contact", "contact_stiffness", "N/m", "ground contact stiffness"),
     Quantity("v_acc", "stroke_velocity", "m/s", "stroke-end speed v_acc"),

@@ -91,5 +91,7 @@ def test_the_report_carries_the_sizing_the_margins_and_the_limits_broken():
                                       0, "x")
     assert report["sizing"] == "paper" and report["limits_broken"] == ["stroke", "landing"]
     assert [key for key in report if "margin" in key] == ["margin_design", "margin_stroke",
-                                                          "margin_landing"]
+                                                          "margin_landing",
+                                                          "margin_landing_locked"]
+    assert report["margin_landing_locked"] == report["P_buc"] / report["P_land_locked"]
     assert math.isclose(report["margin_stroke"], 1.0 / 5.7, rel_tol=1e-3)

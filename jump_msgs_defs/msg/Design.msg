@@ -36,6 +36,7 @@ float64 locked_landing_load   # locked landing, the whole robot striking [N]
 float64 design_load_margin    # P_buc / design_load [-]; < 1: the leg buckles under P
 float64 stroke_load_margin    # P_buc / stroke_load [-]; < 1: the leg buckles during the push
 float64 landing_load_margin   # P_buc / landing_load [-]; < 1: the leg buckles at landing
+float64 locked_landing_load_margin  # P_buc / locked_landing_load [-]
 uint8 sizing                  # ComputeDesign.Request.SIZING_* the leg diameter was chosen by
 string[] limits_broken        # loads beyond P_buc: "design", "stroke", "landing"; empty: it holds
 float64 leg_axial_stiffness   # E * A / l, A = pi d^2 / 4 [N/m]

@@ -193,7 +193,7 @@ def _unliftable(point: DesignPoint, settings: SweepSettings) -> Optional[model.D
     finite = all(math.isfinite(value) for key, value in design.scalar().items()
                  if key not in ("v_acc", "v_jum", "h_max", "t_acc", "power_peak",
                                 "specific_power", "P_land", "P_land_locked",
-                                "margin_landing"))  # NaN where it cannot lift: by definition
+                                "margin_landing", "margin_landing_locked"))  # NaN where it cannot lift: by definition
     return design if finite and float(design.rho_act) > 0.0 and design.J_hat <= 0.0 else None
 
 

@@ -15,7 +15,7 @@ from jump_sim_pkg.robot import RobotSpec
 # there (bench/foot.py); softer feet take so much of the push's energy that the lift-off, and
 # the landing with it, come out lower than the paper's (21) says (docs/model.md).
 RATIOS = (1.0, 0.1, 1.0 / 30.0)  # k_foot / k_leg [-]
-DESIGNS = list(itertools.product([0.01, 0.1, 2.0], [0.2, 1.9, 20.0]))  # (l, m^) at J^ = 0.92
+DESIGNS = list(itertools.product([0.01, 0.1, 2.0], [0.2, 1.9, 20.0], [0.05, 0.92, 3.0]))
 
 
 def _on_a_foot(l: float, m_hat: float, ratio: float, j_hat: float = 0.92) -> model.Design:
@@ -25,9 +25,9 @@ def _on_a_foot(l: float, m_hat: float, ratio: float, j_hat: float = 0.92) -> mod
 
 
 @pytest.mark.parametrize("ratio", RATIOS)
-@pytest.mark.parametrize("l, m_hat", DESIGNS)
-def test_landing_loads_on_a_foot_are_the_library_s_within_2_percent(l, m_hat, ratio):
-    design = _on_a_foot(l, m_hat, ratio)
+@pytest.mark.parametrize("l, m_hat, j_hat", DESIGNS)
+def test_landing_loads_on_a_foot_are_the_library_s_within_2_percent(l, m_hat, j_hat, ratio):
+    design = _on_a_foot(l, m_hat, ratio, j_hat)
     for landing, predicted in ((Landing.BRAKE, design.P_land),
                                (Landing.LOCKED, design.P_land_locked)):
         out = run_jump(RobotSpec.of_design(design),
