@@ -139,7 +139,7 @@ def test_an_overloaded_leg_is_flagged_and_strict_sizing_holds_it(design_client):
     assert paper.success, paper.message
     assert list(paper.design.limits_broken) == ["stroke", "landing"]
     assert paper.design.sizing == ComputeDesign.Request.SIZING_PAPER
-    assert "WARNING: the leg buckles: stroke load F + m_l g = 5.7 P_buc" in paper.message
+    assert "WARNING: the leg buckles: stroke load (the push) = 5.7 P_buc" in paper.message
     strict = design_client.design(request(jump_rate=3.0, leg_length=0.01, mass_rate=0.2,
                                           sizing=ComputeDesign.Request.SIZING_STRICT))
     assert strict.success and "WARNING" not in strict.message, strict.message

@@ -82,7 +82,7 @@ def test_the_launch_file_s_params_file_is_read_as_jumpctl_up_reads_it(tmp_path):
                                                for name in NODE_CLASSES}
     mine = tmp_path / "mine.yaml"
     mine.write_text("/**:\n  ros__parameters:\n    e: 6.9e10\n"
-                    "sim_node:\n  ros__parameters:\n    joint_state_rate: 100\n"
+                    "sim_node:\n  ros__parameters:\n    joint_state_rate: 100.0\n"
                     "    landing_mode: locked\n")
     assert load_params_file(str(mine)) == {"design_node": {"e": 6.9e10},
                                            "sim_node": {"joint_state_rate": 100.0,
@@ -92,7 +92,10 @@ def test_the_launch_file_s_params_file_is_read_as_jumpctl_up_reads_it(tmp_path):
                         ("sim_node:\n  ros__parameters: {landing_mode: soft}\n", "landing_mode"),
                         ("sim_node:\n  ros__parameters: {auto_simulate: 3}\n", "auto_simulate"),
                         ("sim_node: [1, 2]\n", "ros__parameters"), ("a: [\n", "mine.yaml"),
-                        ("/**:\n  ros__parameters: {typo: 1.0}\n", "typo")]:
+                        ("/**:\n  ros__parameters: {typo: 1.0}\n", "typo"),
+                        # rclpy refuses an integer for a double: so does the check
+                        ("sim_node:\n  ros__parameters: {joint_state_rate: 100}\n",
+                         "write 100.0")]:
         mine.write_text(text)
         try:
             load_params_file(str(mine))

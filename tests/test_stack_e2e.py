@@ -490,3 +490,17 @@ def test_the_robot_is_described_and_drawn_for_rviz_on_the_sim_clock(start_stack,
     assert rise > 0.5 * d.predicted_h_max
     assert all(b.pose.position.z > l.pose.position.z + 0.5 * d.leg_length
                for l, b in zip(leg, body))
+
+
+def test_the_monitor_s_summary_goes_on_under_sim_time_with_no_clock(start_stack, stack_client):
+    # with use_sim_time, /clock ticks only during a jump: the summary and the missing-result
+    # check run on the wall clock, and a monitor before any jump still reports every second
+    start_stack(nodes=("monitor_node",), params={"monitor_node": {"use_sim_time": True}})
+    assert stack_client.wait_for_monitor(READY)
+    summaries = []
+    stack_client.node.create_subscription(
+        DiagnosticArray, "/diagnostics",
+        lambda array: summaries.extend(s for s in array.status
+                                       if s.name == "jump_monitor: summary"), RELIABLE_EVENTS)
+    time.sleep(3.5)
+    assert len(summaries) >= 2, summaries

@@ -68,8 +68,10 @@ CONSTANT_DESCRIPTIONS: dict[str, str] = {
     "zeta_foot": "damping ratio of the foot's ground contact on the mass that strikes it [-]",
 }
 
-# Constants whose 0 means "none" (no foot) rather than a value out of range.
+# Constants whose 0 means "none" (no foot) rather than a value out of range; any other value
+# of theirs must lie in OPTIONAL_RANGES (the parameter descriptors take 0 too).
 OPTIONAL_CONSTANTS = ("k_foot",)
+OPTIONAL_RANGES: dict[str, tuple[float, float]] = {"k_foot": (1e-9, 1e18)}  # [N/m]
 
 LEG_LENGTH_RANGE = (1e-6, 1e3)  # [m]
 MASS_RATE_RANGE = (1e-6, 1e6)  # [-], further bounded by k_act
@@ -78,7 +80,7 @@ FORCE_MASS_RATE_RANGE = (1e-9, 1e12)  # [-]
 
 # How the leg diameter is chosen (ComputeDesign.srv SIZING_*): `paper`, eq. (13), P_buc =
 # k_loa m_b g; `strict`, the smallest d whose P_buc covers k_saf times the largest of the
-# design load, the stroke load F + m_l g and the braked landing load (docs/model.md).
+# design load, the stroke load (the push's) and the braked landing load (docs/model.md).
 SIZINGS = ("paper", "strict")
 STRICT_TOLERANCE = 1e-12  # relative change of d at which the strict sizing stops [-]
 STRICT_MAX_ITERATIONS = 200  # [-]
@@ -89,7 +91,7 @@ MARGIN_ROUNDING = 1e-9  # [-]
 # the load, that of its margin P_buc / load, a label).
 LEG_LOADS: dict[str, tuple[str, str, str]] = {
     "design": ("P", "margin_design", "design load k_loa m_b g"),
-    "stroke": ("P_str", "margin_stroke", "stroke load F + m_l g"),
+    "stroke": ("P_str", "margin_stroke", "stroke load (the push)"),
     "landing": ("P_land", "margin_landing", "braked landing load"),
 }
 
@@ -300,7 +302,8 @@ def leg_loads(k_leg, m_l, m_b, force, v_jum, c: Constants):
         locked = 2.0 * v_jum * _sqrt(k_leg * m_total) + m_total * c.g
         return quasi_static, braked, locked
     k = contact_stiffness(k_leg, c.k_foot)
-    stroke = m_total * c.g + impact_peak(m_l, k, c.zeta_foot, 0.0 * v_jum, force - m_b * c.g)
+    at_rest = 0.0 if isinstance(v_jum, float) else np.zeros(np.shape(v_jum))  # even if no lift
+    stroke = m_total * c.g + impact_peak(m_l, k, c.zeta_foot, at_rest, force - m_b * c.g)
     return (stroke, impact_peak(m_l, k, c.zeta_foot, v_jum, quasi_static),
             impact_peak(m_total, k, c.zeta_foot, v_jum, m_total * c.g))
 
@@ -379,7 +382,7 @@ class Design:
     P: np.ndarray  # design load k_loa m_b g [N]
     P_buc: np.ndarray  # Euler buckling load of the leg [N]
     P_str: np.ndarray  # stroke load: the column's largest load during the push (leg_loads) [N]
-    P_land: np.ndarray  # braked landing load, the leg striking (landing_loads) [N]
+    P_land: np.ndarray  # braked landing load, the leg striking (leg_loads) [N]
     P_land_locked: np.ndarray  # locked landing load, the whole robot striking [N]
     margin_design: np.ndarray  # P_buc / P [-]
     margin_stroke: np.ndarray  # P_buc / P_str [-]
@@ -511,10 +514,13 @@ def stiffest_foot(make: Callable[[Constants], Design], c: Constants) -> float:
         raise DesignError("solve_foot", (
             f"no foot keeps the braked landing within P_buc / k_saf = {target:.4g} N: a pad "
             f"{FOOT_SEARCH_RANGE[0]:g} times as stiff as the leg still gives "
-            f"{float(softest.P_land):.4g} N (the leg carries F + m_l g = "
-            f"{float(rigid.F) + float(rigid.m_l) * c.g:.4g} N as it lands)"))
+            f"{float(softest.P_land):.4g} N (the load pressing the leg as it lands, F + m_l g "
+            f"= {float(rigid.F) + float(rigid.m_l) * c.g:.4g} N, rings even the softest pad "
+            "above that)"))
     if holds(hi):
-        return hi  # a pad as stiff as this is no softer than the column itself
+        # Rigid ground fails only by the load it passes at once (F + m_l g), which a pad, a
+        # spring, takes up gradually: a pad as stiff as this, no softer than the column, holds.
+        return hi
     while hi / lo - 1.0 > FOOT_TOLERANCE:
         mid = math.sqrt(lo * hi)
         lo, hi = (mid, hi) if holds(mid) else (lo, mid)
@@ -559,7 +565,8 @@ def check_constants(c: Constants) -> None:
     for name, bounds in CONSTANT_RANGES.items():
         if name in OPTIONAL_CONSTANTS and getattr(c, name) == 0.0:
             continue
-        _check_positive_finite(f"constants.{name}", getattr(c, name), bounds)
+        _check_positive_finite(f"constants.{name}", getattr(c, name),
+                               OPTIONAL_RANGES.get(name, bounds))
 
 
 def solve_design(leg_length: float, jump_rate: float = 0.0, mass_rate: float = 0.0,

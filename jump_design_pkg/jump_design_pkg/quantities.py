@@ -34,7 +34,7 @@ DESIGN = (
     Quantity("F", "force", "N", "actuator force F"),
     Quantity("P", "design_load", "N", "design load P"),
     Quantity("P_buc", "buckling_load", "N", "buckling load P_buc"),
-    Quantity("P_str", "stroke_load", "N", "stroke load F + m_l g"),
+    Quantity("P_str", "stroke_load", "N", "stroke load (push)"),
     Quantity("margin_design", "design_load_margin", "-", "margin P_buc / P"),
     Quantity("P_land", "landing_load", "N", "braked landing load"),
     Quantity("P_land_locked", "locked_landing_load", "N", "locked landing load"),

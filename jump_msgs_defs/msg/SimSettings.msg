@@ -8,7 +8,7 @@ float64 force_scale          # actuator delivers force_scale * F [-]; 0 = node p
 float64 timestep             # MuJoCo timestep (Euler) on the ground and at impacts [s]; 0 = the node's policy (from the robot's time scales)
 float64 flight_timestep      # MuJoCo timestep (RK4) in free flight [s]; 0 = the node's policy (sqrt(l/g)/100, at most the publish period)
 uint8 landing_mode           # LANDING_*
-float64 contact_stiffness    # ground contact stiffness used [N/m] (result only: = leg axial stiffness E*A/l)
+float64 contact_stiffness    # ground contact stiffness used [N/m] (result only: the leg's axial stiffness E*A/l, in series with a foot's)
 float64 stop_stiffness       # end-stop stiffness used [N/m] (result only: = leg axial stiffness E*A/l)
-float64 contact_damping_ratio  # damping ratio of contact and stop [-] (result only; 1 = critical)
+float64 contact_damping_ratio  # damping ratio of the end stops, and of the ground contact without a foot [-] (result only; 1 = critical; a foot's contact has the design's zeta_foot)
 float64 max_sim_time         # sim time limit [s]; 0 = node's policy

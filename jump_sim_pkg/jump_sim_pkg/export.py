@@ -10,7 +10,7 @@ import mujoco
 
 from jump_sim_pkg.jump import JumpSimulation
 from jump_sim_pkg.outcome import SimConfig
-from jump_sim_pkg.robot import RobotSpec, Scale, build_spec
+from jump_sim_pkg.robot import BODY_HALF_SIZE, RobotSpec, Scale, build_spec
 
 # Travel of the URDF's leg_z joint, which stands for the leg's free vertical motion (URDF has
 # no free joint of one axis without limits) [leg lengths]: far above any rise the sim takes.
@@ -37,7 +37,8 @@ def urdf(robot: RobotSpec, name: str = "two_mass_jumper") -> str:
     /joint_states uses. Inertias are those of a solid cylinder (leg) and a cube (body), at
     least MIN_INERTIA."""
     l, d = robot.leg_length, robot.leg_diameter
-    box = 0.16 * l  # the body's drawn size [m]
+    half = BODY_HALF_SIZE * l  # the body's box as the sim draws it: 3 x 3 x 2 half sizes [m]
+    box = 2.0 * half  # its height [m]
     leg_ixx = max(MIN_INERTIA, robot.leg_mass * (3.0 * (d / 2.0) ** 2 + l ** 2) / 12.0)
     leg_izz = max(MIN_INERTIA, robot.leg_mass * (d / 2.0) ** 2 / 2.0)
     body_i = max(MIN_INERTIA, robot.body_mass * box ** 2 / 6.0)
@@ -69,7 +70,7 @@ def urdf(robot: RobotSpec, name: str = "two_mass_jumper") -> str:
       <inertia ixx="{f(body_i)}" iyy="{f(body_i)}" izz="{f(body_i)}" ixy="0" ixz="0" iyz="0"/>
     </inertial>
     <visual>
-      <geometry><box size="{f(box)} {f(box)} {f(box)}"/></geometry>
+      <geometry><box size="{f(3.0 * half)} {f(3.0 * half)} {f(box)}"/></geometry>
     </visual>
   </link>
   <joint name="leg_z" type="prismatic">

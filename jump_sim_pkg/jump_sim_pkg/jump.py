@@ -92,6 +92,23 @@ def _column_load(ground: float, stroke_force: float, stop_force: float) -> float
     return max(ground, stroke_force + stop_force, 0.0)
 
 
+def _foot_time(robot: RobotSpec, config: SimConfig) -> float:
+    """The shortest time constant of a foot's contact [scaled], as the stop's sets the steps:
+    of the spring on the leg alone and on the held robot, and of MuJoCo's solref for each
+    (which a high damping ratio or a light leg under a heavy body shortens, and which MuJoCo
+    would raise to 2 steps, softening the pad: at m^ = 20 with zeta_foot = 3 the locked landing
+    read 37 % low). inf without a foot: the column's hard contact is the stop's stiffness."""
+    if not robot.has_foot:
+        return math.inf
+    r = ScaledRobot.of(robot, config.force_scale)
+    contact = GroundContact.of(r, robot, config.damping_ratio)
+    times = []
+    for mass, held in ((r.leg_mass, False), (r.leg_mass + r.body_mass, True)):
+        times += [math.sqrt(mass / r.contact_stiffness),
+                  contact.solref(r.leg_mass, r.body_mass, held)[0]]
+    return min(times)
+
+
 class Cancelled(Exception):
     """Raised inside a run when its should_stop callback answers True."""
 
@@ -124,7 +141,8 @@ class JumpSimulation:
             ts = self.time_scales
             # a damping ratio above 1 shortens the solref time constant (robot.solref_for)
             self.dt = min(ts.stop / (STEPS_PER_STOP_TIME * max(1.0, config.damping_ratio)),
-                          ts.stroke / STEPS_PER_STROKE, ts.fall / STEPS_PER_FALL_TIME)
+                          ts.stroke / STEPS_PER_STROKE, ts.fall / STEPS_PER_FALL_TIME,
+                          _foot_time(robot, config) / STEPS_PER_STOP_TIME)
             if not self.dt >= MIN_TIMESTEP:
                 raise ValueError(
                     f"timestep: this robot's time scales (stroke {ts.stroke * self.scale.time:.3g}"
@@ -627,7 +645,7 @@ class _Runner:
             return (math.sqrt(v * v + 2.0 * accel * max(gap, 0.0)) - v) / accel - approach
 
         peak = 0.0
-        # A soft foot's transient may outlast the stroke: then stroke() takes it to the catch.
+        # A stroke shorter than its transient and the approach: stroke() takes it to the catch.
         while sim.data.time < transient_end:
             if time_left() <= 0.0:
                 return peak

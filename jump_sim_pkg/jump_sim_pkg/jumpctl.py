@@ -435,11 +435,9 @@ def _sweep_figure(args, scheduler: Optional[str]) -> int:
 
 
 def cmd_up(args) -> int:
-    from jump_sim_pkg.stack import load_params_file, parse_params, run_foreground
+    from jump_sim_pkg.stack import run_foreground, stack_params
     try:
-        params = load_params_file(args.params_file) if args.params_file else {}
-        for node, values in parse_params(args.param).items():  # --param over the file
-            params.setdefault(node, {}).update(values)
+        params = stack_params(args.param, args.params_file)
     except ValueError as error:
         raise Refused(str(error)) from None
     return run_foreground(args.auto, params)

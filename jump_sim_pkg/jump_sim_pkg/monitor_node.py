@@ -7,6 +7,7 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from jump_design_pkg.convert import design_msg_to_dict
@@ -56,10 +57,13 @@ class MonitorNode(Node):
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, DESIGN_QOS)
         self.create_subscription(JumpState, PHASE_TOPIC, self._on_phase, PHASE_QOS)
         self.create_subscription(JumpResult, RESULT_TOPIC, self._on_result, RESULT_QOS)
-        self.create_timer(0.1, self._check_missing)
+        # Wall-clock timers, with use_sim_time too: /clock ticks only while a jump runs, and the
+        # missing-result check and the summary must go on between jumps and before the first.
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.1, self._check_missing, clock=steady)
         self._counts = collections.Counter()  # judged, passed, failed, missing
         self._last = (DiagnosticStatus.OK, "no jump judged yet")  # level, what it was
-        self.create_timer(DIAGNOSTICS_PERIOD, self._publish_summary)
+        self.create_timer(DIAGNOSTICS_PERIOD, self._publish_summary, clock=steady)
         self.get_logger().info(f"checking {RESULT_TOPIC} against {DESIGN_TOPIC}; "
                                f"verdicts on {VERDICT_TOPIC} and /diagnostics")
 

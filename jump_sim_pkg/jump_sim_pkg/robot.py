@@ -11,7 +11,9 @@ joint `stroke` (travel l_acc) on top of it, driven by the motor `push` along the
 joint limits of `stroke` are the end stops: the upper one catches the leg at full stroke, the
 lower one holds the crouched body. Ground contact and end stops are stiff, critically damped
 springs whose stiffness is the leg's axial stiffness E A / l (A = pi d^2 / 4): the leg column is
-what deflects when the foot strikes the ground or the body hits a stop.
+what deflects when the foot strikes the ground or the body hits a stop. With a foot (a pad of
+stiffness k_foot) the ground contact is the column in series with the pad, a linear
+spring-damper of the foot's damping ratio (GroundContact).
 """
 
 from __future__ import annotations
@@ -82,6 +84,9 @@ class RobotSpec:
             if not (isinstance(value, float) and math.isfinite(value) and value >= least_ok):
                 bound = ">= 0" if least_ok == 0.0 else "> 0"
                 raise ValueError(f"{field.name}: must be a finite number {bound}, got {value!r}")
+        if not (math.isfinite(self.contact_stiffness) and self.contact_stiffness > 0.0):
+            raise ValueError(f"foot_stiffness: {self.foot_stiffness!r} is too small to make a "
+                             "contact of (0, or a stiffness the leg's is not 1e300 times)")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -169,7 +174,7 @@ class TimeScales:
 # The column on rigid ground is such a hard contact (CONSTRAINT_IMPEDANCE): its compliance shows
 # in impacts, not as a static deflection. A foot is a pad that deflects under its load and
 # stores the energy, a linear spring-damper: its contact takes the smallest impedance MuJoCo
-# allows (mjMINIMP), so that 3e-4 of a load bypasses the spring (with CONTACT_MASS_RATIO).
+# allows (mjMINIMP), so that 3e-4 of a load bypasses the spring (contact_mass_ratio of it).
 FOOT_IMPEDANCE = 1e-4  # [-]
 
 

@@ -237,7 +237,8 @@ class SimNode(Node):
             f"0 = as fast as possible, 1 = wall-clock real time, at least "
             f"{MIN_REAL_TIME_FACTOR:g} [-]", 0.0, 1e3))
         self.declare_parameter("damping_ratio", 1.0, _float_param(
-            "damping ratio of ground contact and end stops [-]; 1 = critical", 1e-3, 100.0))
+            "damping ratio of the end stops, and of the ground contact without a foot (a foot's "
+            "is the design's zeta_foot) [-]; 1 = critical", 1e-3, 100.0))
         self.declare_parameter("max_sim_time", 0.0, _float_param(
             "sim time limit of one run [s]; 0 = from the robot's time scales", 0.0, 1e5))
         self.declare_parameter("auto_simulate", False, ParameterDescriptor(

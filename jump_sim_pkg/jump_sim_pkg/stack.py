@@ -102,24 +102,24 @@ def _typed(option: str, node: str, name: str, text: str):
     """A --param value as the type its node declares; ValueError says why not."""
     kind = {**NODE_PARAMETERS[node], **COMMON_PARAMETERS}.get(name)
     if kind is None:
-        raise ValueError(f"--param {option!r}: {node} has no parameter {name!r}; it has "
+        raise ValueError(f"{option}: {node} has no parameter {name!r}; it has "
                          f"{', '.join(sorted(NODE_PARAMETERS[node]))}")
     if kind is bool:
         if text.lower() not in ("true", "false"):
-            raise ValueError(f"--param {option!r}: {name} is true or false, got {text!r}")
+            raise ValueError(f"{option}: {name} is true or false, got {text!r}")
         return text.lower() == "true"
     if kind is str:
         if name == "landing_mode" and text not in LANDING_MODES:
-            raise ValueError(f"--param {option!r}: landing_mode is one of "
+            raise ValueError(f"{option}: landing_mode is one of "
                              f"{', '.join(LANDING_MODES)}, got {text!r}")
         return text
     try:
         value = kind(text)  # an integer where a double is declared is that double
     except ValueError:
-        raise ValueError(f"--param {option!r}: {name} is {'an integer' if kind is int else 'a number'}"
+        raise ValueError(f"{option}: {name} is {'an integer' if kind is int else 'a number'}"
                          f", got {text!r}") from None
     if isinstance(value, float) and not math.isfinite(value):
-        raise ValueError(f"--param {option!r}: {name} must be finite, got {text!r}")
+        raise ValueError(f"{option}: {name} must be finite, got {text!r}")
     return value
 
 
@@ -157,15 +157,29 @@ def load_params_file(path: str) -> dict[str, dict]:
                 declared = {**NODE_PARAMETERS[node], **COMMON_PARAMETERS}
                 if param not in declared and name == "**":
                     continue  # a wildcard's parameter is for the nodes that have it
+                label = f"--params-file {path}: {key}: {param}"
                 text = str(value).lower() if isinstance(value, bool) else str(value)
-                typed = _typed(f"{path}: {key}: {param}: {value!r}", node, param, text)
-                # (PyYAML reads 6.9e10 as a string, where rcl's parser, which the nodes use,
-                # reads a number: a string that _typed takes as a number is one)
-                if isinstance(value, bool) != isinstance(typed, bool) or (
-                        isinstance(typed, str) and not isinstance(value, str)):
-                    raise ValueError(f"--params-file {path}: {key}: {param} is "
-                                     f"{declared[param].__name__}, got {value!r}")
+                typed = _typed(label, node, param, text)
+                # As rcl reads the file for the nodes: an integer is no double (rclpy refuses
+                # `joint_state_rate: 100`, wants 100.0), and no string a number; but PyYAML
+                # reads 6.9e10 as a string where rcl reads a double.
+                wrong = (isinstance(value, bool) != isinstance(typed, bool)
+                         or (isinstance(typed, str) and not isinstance(value, str))
+                         or (isinstance(typed, float) and isinstance(value, int)))
+                if wrong:
+                    raise ValueError(f"{label}: is {declared[param].__name__}, got {value!r}"
+                                     + (f" (write {float(value)!r})"
+                                        if isinstance(typed, float) else ""))
                 params.setdefault(node, {})[param] = typed
+    return params
+
+
+def stack_params(items: list[str], params_file: Optional[str] = None) -> dict[str, dict]:
+    """The parameters of a stack from a params file (if any) and NODE:NAME=VALUE items over
+    it; ValueError as load_params_file and parse_params say."""
+    params = load_params_file(params_file) if params_file else {}
+    for node, values in parse_params(items).items():
+        params.setdefault(node, {}).update(values)
     return params
 
 
@@ -180,7 +194,7 @@ def parse_params(items: list[str]) -> dict[str, dict]:
         if not sep or not eq or node not in NODES or not name:
             raise ValueError(f"--param {item!r}: expected NODE:NAME=VALUE with NODE one of "
                              f"{', '.join(NODES)}")
-        params.setdefault(node, {})[name] = _typed(item, node, name, value)
+        params.setdefault(node, {})[name] = _typed(f"--param {item!r}", node, name, value)
     return params
 
 
@@ -290,9 +304,11 @@ def main(argv=None) -> int:
                         help="simulate every design the design node answers")
     parser.add_argument("--param", action="append", default=[], metavar="NODE:NAME=VALUE",
                         help="a node parameter, e.g. sim_node:force_scale=0.9")
+    parser.add_argument("--params-file", metavar="FILE.yaml",
+                        help="ROS 2 parameters YAML, as the launch file's params_file")
     args = parser.parse_args(argv)
     try:
-        params = parse_params(args.param)
+        params = stack_params(args.param, args.params_file)
     except ValueError as error:
         parser.error(str(error))
     return run_foreground(args.auto, params)

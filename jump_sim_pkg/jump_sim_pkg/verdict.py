@@ -48,7 +48,7 @@ def judge(design: dict, result: dict, tolerances: Tolerances) -> dict:
     that buckles leads ("LEG FAILS ...") even when the physics agreed with the prediction.
     """
     verdict: dict = {"passed": True, "missing": False}
-    failures, figures = [], []
+    failures, figures, failed = [], [], set()
     checks = list(CHECKS)
     landing = result.get("settings", {}).get("landing_mode", "none")
     if landing in LANDING_PREDICTIONS:
@@ -67,6 +67,7 @@ def judge(design: dict, result: dict, tolerances: Tolerances) -> dict:
         figures.append(text)
         if not abs(error) <= tolerance:
             failures.append(f"{text} beyond +-{100.0 * tolerance:g} %")
+            failed.add(name)
     p_buc = float(design["P_buc"])
     loads = {"stroke": float(result["peak_leg_load_stroke"]),
              "landing": float(result["peak_leg_load_landing"])}
@@ -83,7 +84,7 @@ def judge(design: dict, result: dict, tolerances: Tolerances) -> dict:
     elif failures:
         verdict["passed"] = False
         verdict["reason"] = "FAIL: " + "; ".join(failures)
-        if float(design.get("k_foot", 0.0)) > 0.0:
+        if float(design.get("k_foot", 0.0)) > 0.0 and failed & FOOT_AFFECTS:
             verdict["reason"] += FOOT_NOTE
     else:
         verdict["reason"] = "PASS: " + "; ".join(figures)
@@ -101,6 +102,7 @@ PHASE_WORDS = {"stroke": "during the push", "landing": "at landing"}
 # lift-off speed, do not count what a soft pad keeps of the push (docs/model.md, "a foot").
 FOOT_NOTE = (" (on a foot: its pad keeps some of the push's energy, which (21) does not count;"
              " a soft foot lowers h_max and the landing load)")
+FOOT_AFFECTS = {"h_max", "jump_rate", "v_liftoff", "landing_load"}  # the checks it moves
 
 
 def leg_fails(verdict: dict) -> list[str]:

@@ -4,7 +4,8 @@ ros2 launch jump_sim_pkg jump_stack.launch.py [auto:=true] [params_file:=FILE.ya
     [use_sim_time:=true]
 
 params_file: ROS 2 parameters YAML for the nodes (the template, config/stack_params.yaml, is
-the default); `./jumpctl up --params-file FILE.yaml` takes the same file.
+the default); `./jumpctl up --params-file FILE.yaml` takes the same file. use_sim_time, the
+launch argument, wins over the file's.
 """
 
 import os

@@ -84,7 +84,7 @@ def test_landing_load_is_the_damped_contact_struck_by_the_landing_mass(landing):
         assert out.t_apex < out.t_touchdown < out.t_settled
         v_land = math.sqrt(2.0 * design.constants.g * out.h_max)  # from the apex, in free fall
         expected = 2.0 * v_land * math.sqrt(stiffness * mass)
-        # (the weight and the brake add a few percent of this, which the library's figure has)
+        # (the weight and the brake add to this, 0.4 % at 1 m; the library's figure has them)
         assert abs(out.peak_leg_load_landing / expected - 1.0) < 0.01, (stiffness, expected)
 
 

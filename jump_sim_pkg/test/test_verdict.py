@@ -89,3 +89,5 @@ def test_a_failed_prediction_on_a_foot_says_what_the_foot_does():
     assert not low["passed"] and "on a foot" in low["reason"]
     assert "on a foot" not in judge(DESIGN, result(h_max=0.092 * 0.98), Tolerances())["reason"]
     assert "on a foot" not in judge(footed, result(), Tolerances())["reason"]
+    ringing = judge(footed, result(peak_leg_load_stroke=0.04 * 1.2), Tolerances())
+    assert not ringing["passed"] and "on a foot" not in ringing["reason"]  # not the pad's energy
