@@ -4,7 +4,7 @@
                  [--sizing paper|strict] [--solve-foot] [--json] [--service]
   jumpctl export --jump-rate J --leg-length L [--mass-rate M] [--urdf FILE] [--mjcf FILE]
   jumpctl jump   --jump-rate J --leg-length L [--mass-rate M] [--force-scale S] [--strict]
-                 [--json]
+                 [--record BAG] [--json]
   jumpctl sweep  --jump-rate V --leg-length V [--mass-rate V] [--workers N] [--out FILE.csv]
   jumpctl sweep  --figure 5|8 [--out DIR]
   jumpctl up     [--auto] [--param NODE:NAME=VALUE] [--params-file FILE.yaml]
@@ -243,16 +243,45 @@ def run_jump_call(client, args) -> tuple[int, dict]:
     return (EXIT_OK if held else EXIT_FAILED), report
 
 
+# After the verdict, a recording waits this long for what the nodes send about it last (the
+# verdict's /diagnostics status, the monitor's summary) [s].
+RECORD_TAIL = 1.2  # [s]
+
+
+def _recorded(client, args) -> tuple[int, dict]:
+    """run_jump_call with everything the stack publishes meanwhile recorded (--record)."""
+    import time
+    from jump_sim_pkg.record import Recorder
+    with Recorder(client.node, args.record) as recorder:
+        recorder.wait_matched()
+        outcome = run_jump_call(client, args)
+        time.sleep(RECORD_TAIL)
+    counts = {topic: n for topic, n in recorder.counts.items() if n}
+    print(f"recorded {sum(counts.values())} messages on {len(counts)} topics into "
+          f"{recorder.folder} (a rosbag2 bag, MCAP storage: ros2 bag info {recorder.folder})",
+          file=sys.stderr)
+    return outcome
+
+
 def cmd_jump(args) -> int:
     from jump_sim_pkg.client import StackClient
     if args.force_scale is not None and not (math.isfinite(args.force_scale)
                                              and args.force_scale > 0.0):
         raise Refused(f"--force-scale: must be a finite number > 0, got {args.force_scale!r}")
     _check_out_file(args.render, ".png", "--render")
+    if args.record:
+        from jump_sim_pkg.record import bag_folder
+        try:
+            bag_folder(args.record)  # refused before any work
+        except ValueError as error:
+            raise Refused(str(error)) from None
     with StackClient("jumpctl_jump") as client:
         with stack_for_call(client, ("design_node", "sim_node", "monitor_node"),
                             client.stack_ready):
-            status, report = run_jump_call(client, args)
+            if args.record:
+                status, report = _recorded(client, args)
+            else:
+                status, report = run_jump_call(client, args)
     print(json.dumps(report, indent=2) if args.json else jump_table(report))
     if args.render and report["sim"]["status"] != JumpResult.STATUS_OK:
         print(f"jumpctl: nothing rendered: the jump did not complete "
@@ -496,6 +525,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--render", metavar="FILE.png", help="also write a filmstrip and a plot")
     p.add_argument("--strict", action="store_true",
                    help="exit 0 only when the prediction held and the leg holds too")
+    p.add_argument("--record", metavar="BAG[.mcap]",
+                   help="record everything the stack publishes for this jump into a new "
+                        "rosbag2 bag folder BAG (MCAP storage, BAG/BAG.mcap)")
     p.set_defaults(func=cmd_jump)
 
     p = sub.add_parser(

@@ -1,0 +1,138 @@
+"""Recording what the stack publishes as a rosbag2 bag in MCAP storage, for `ros2 bag info` and
+`play`, Foxglove and PlotJuggler.
+
+The bag is written by rosbags (pure Python, no ROS install needed): it writes the rosbag2 folder
+(metadata.yaml beside the .mcap) that `ros2 bag` reads, and each channel's schema as the full
+`ros2msg` definition, generated from the .msg files, ours included. The messages go in as the
+middleware delivered them, CDR bytes from raw subscriptions: nothing is decoded and encoded
+again on the way. Each is stamped with the time it was received (as `ros2 bag record` does).
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import pathlib
+import threading
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.qos import DurabilityPolicy, QoSProfile
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
+
+from jump_design_pkg import wire
+from jump_msgs_defs.msg import Design, JumpResult, JumpState, JumpVerdict
+
+# Every topic of the stack a recording keeps: (topic, message type, QoS of its publishers).
+TOPICS = (
+    (wire.DESIGN_TOPIC, Design, wire.DESIGN_QOS),
+    (wire.STATE_TOPIC, JumpState, wire.STATE_QOS),
+    (wire.PHASE_TOPIC, JumpState, wire.PHASE_QOS),
+    (wire.RESULT_TOPIC, JumpResult, wire.RESULT_QOS),
+    (wire.VERDICT_TOPIC, JumpVerdict, wire.VERDICT_QOS),
+    (wire.JOINT_STATES_TOPIC, JointState, wire.JOINT_STATES_QOS),
+    (wire.CLOCK_TOPIC, Clock, wire.CLOCK_QOS),
+    (wire.DIAGNOSTICS_TOPIC, DiagnosticArray, wire.DIAGNOSTICS_QOS),
+    (wire.ROBOT_DESCRIPTION_TOPIC, String, wire.ROBOT_DESCRIPTION_QOS),
+    (wire.MARKERS_TOPIC, MarkerArray, wire.MARKERS_QOS),
+)
+# How long a new recording waits for its subscriptions to match the publishers in the graph
+# before it lets the work start, so that the first messages are in it [s].
+MATCH_TIMEOUT = 3.0  # [s]
+
+
+def type_name(msg_type) -> str:
+    """The ROS 2 name of a message class, `pkg/msg/Name`."""
+    return f"{msg_type.__module__.split('.')[0]}/msg/{msg_type.__name__}"
+
+
+def bag_folder(path: str) -> pathlib.Path:
+    """The rosbag2 folder of `--record PATH`: PATH itself, or PATH without its .mcap suffix (its
+    file inside is then PATH's name); ValueError says why it cannot be written."""
+    target = pathlib.Path(path)
+    folder = target.with_suffix("") if target.suffix.lower() == ".mcap" else target
+    if not folder.name:
+        raise ValueError(f"--record {path!r}: must name a bag")
+    if folder.exists():
+        raise ValueError(f"--record {path!r}: {str(folder)!r} exists already (a bag is never "
+                         "overwritten)")
+    if not folder.parent.is_dir() or not os.access(folder.parent, os.W_OK):
+        raise ValueError(f"--record {path!r}: folder {str(folder.parent)!r} does not exist or "
+                         "is not writable")
+    return folder
+
+
+def _typestore():
+    """rosbags' Jazzy types, with this stack's messages from their installed .msg files."""
+    from ament_index_python.packages import get_package_share_directory
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    store = get_typestore(Stores.ROS2_JAZZY)
+    ours = {}
+    folder = pathlib.Path(get_package_share_directory("jump_msgs_defs")) / "msg"
+    for msg in sorted(folder.glob("*.msg")):
+        ours.update(get_types_from_msg(msg.read_text(), f"jump_msgs_defs/msg/{msg.stem}"))
+    store.register(ours)
+    return store
+
+
+class Recorder:
+    """Records every stack topic (TOPICS) into a new bag while open; a context manager.
+
+    It subscribes volatile, so that the bag holds what was published while it ran and not the
+    history a kept topic offers a late subscriber (the last design, 50 results)."""
+
+    def __init__(self, node, path: str) -> None:
+        from rosbags.rosbag2 import StoragePlugin, Writer
+
+        self.folder = bag_folder(path)
+        self._node = node
+        self._lock = threading.Lock()  # the executor's threads and close()
+        self.counts: dict[str, int] = {}
+        self._writer = Writer(self.folder, version=9, storage_plugin=StoragePlugin.MCAP)
+        self._writer.open()
+        store = _typestore()
+        self._subscriptions = []
+        for topic, msg_type, qos in TOPICS:
+            connection = self._writer.add_connection(topic, type_name(msg_type), typestore=store,
+                                                     serialization_format="cdr")
+            live = QoSProfile(history=qos.history, depth=qos.depth,
+                              reliability=qos.reliability, durability=DurabilityPolicy.VOLATILE)
+            self._subscriptions.append(node.create_subscription(
+                msg_type, topic, functools.partial(self._write, connection), live, raw=True))
+            self.counts[topic] = 0
+
+    def wait_matched(self, timeout_sec: float = MATCH_TIMEOUT) -> None:
+        """Until each subscription has matched the publishers the graph shows for its topic."""
+        deadline = time.monotonic() + timeout_sec
+        while time.monotonic() < deadline:
+            if all(sub.get_publisher_count() >= self._node.count_publishers(sub.topic_name)
+                   for sub in self._subscriptions):
+                return
+            time.sleep(0.01)
+
+    def _write(self, connection, data: bytes) -> None:
+        with self._lock:
+            if self._writer is None:
+                return
+            self._writer.write(connection, time.time_ns(), data)
+            self.counts[connection.topic] += 1
+
+    def close(self) -> None:
+        """Stop recording and finish the bag (its metadata.yaml and the MCAP's summary)."""
+        for sub in self._subscriptions:
+            self._node.destroy_subscription(sub)
+        self._subscriptions.clear()
+        with self._lock:
+            if self._writer is not None:
+                self._writer.close()
+                self._writer = None
+
+    def __enter__(self) -> "Recorder":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
