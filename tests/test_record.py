@@ -55,6 +55,24 @@ def test_a_recorded_jump_reads_back_with_an_independent_reader(start_stack, stac
     phases = [m.ros_msg.phase for m in messages["/jump/phase"] if m.ros_msg.design_id == design_id]
     assert phases[0] == JumpState.PHASE_CROUCHED and phases[-1] == JumpState.PHASE_SETTLED
     assert phases == sorted(phases)
+    # one clock, the sim clock, for everything about the run, in order: its streams and phase
+    # events within it, its result at its end, the verdict and its /diagnostics status there
+    def seconds(stamp) -> float:
+        return stamp.sec + 1e-9 * stamp.nanosec
+
+    ours = [m.ros_msg for m in messages["/jump/phase"] if m.ros_msg.design_id == design_id]
+    start, end = seconds(ours[0].header.stamp), seconds(ours[-1].header.stamp)
+    assert [seconds(p.header.stamp) for p in ours] == sorted(seconds(p.header.stamp) for p in ours)
+    assert abs(seconds(result.header.stamp) - end) < 1e-6 and end - start > 0.4
+    assert seconds(verdict.header.stamp) == seconds(result.header.stamp)
+    jump_status = [m.ros_msg for m in messages["/diagnostics"]
+                   if any(s.hardware_id == design_id for s in m.ros_msg.status)]
+    assert [seconds(a.header.stamp) for a in jump_status] == [seconds(verdict.header.stamp)]
+    streamed = ([seconds(m.ros_msg.header.stamp) for topic in ("/jump/state", "/joint_states")
+                 for m in messages[topic]]
+                + [seconds(m.ros_msg.markers[0].header.stamp) for m in messages["/jump/markers"]]
+                + [seconds(m.ros_msg.clock) for m in messages["/clock"]])
+    assert all(start - 1e-9 <= t <= end + 1e-9 for t in streamed)
     urdf = mujoco.MjModel.from_xml_string(messages["/robot_description"][-1].ros_msg.data)
     assert abs(urdf.body("leg").mass[0] / design.leg_mass - 1.0) < 1e-9
     # stamped as received, in the order they came

@@ -251,6 +251,9 @@ def test_goals_queue_in_order_and_the_node_answers_while_they_run(start_stack, s
     handles = [goal.result() for goal in goals]
     assert all(handle.accepted for handle in handles)
     results = [handle.get_result_async() for handle in handles]
+    arrived = {}  # result index -> wall time its answer came
+    for i, result in enumerate(results):
+        result.add_done_callback(lambda _, i=i: arrived.setdefault(i, time.monotonic()))
     handles[4].cancel_goal_async()
     assert publish_rate(10.0) == 100.0
     assert not results[0].done(), "the parameter answer waited for the first run"
@@ -261,11 +264,18 @@ def test_goals_queue_in_order_and_the_node_answers_while_they_run(start_stack, s
     assert [run.status for run in runs] == [JumpResult.STATUS_OK] * 4 + [
         JumpResult.STATUS_CANCELLED, JumpResult.STATUS_OK]
     assert results[4].result().status == GoalStatus.STATUS_CANCELED
-    jumped = [run for i, run in enumerate(runs) if i != 4]
-    ended = [run.header.stamp.sec + 1e-9 * run.header.stamp.nanosec for run in jumped]
-    # one at a time, in real time: each ended at least its own sim time after the one before
-    gaps = [(b - a, run.sim_time) for a, b, run in zip(ended, ended[1:], jumped[1:])]
+    jumped = [i for i in range(len(runs)) if i != 4]
+    # one at a time, in real time: each answered at least its own sim time after the one before
+    gaps = [(arrived[b] - arrived[a], runs[b].sim_time) for a, b in zip(jumped, jumped[1:])]
     assert all(gap > 0.9 * sim_time for gap, sim_time in gaps), gaps
+    # and stamped on the sim clock, which runs on from one run to the next: each result at the
+    # end of its run, the sim time of the runs since the one before (the cancelled one's too,
+    # cancelled before or just after its first step) after it
+    ended = [runs[i].header.stamp.sec + 1e-9 * runs[i].header.stamp.nanosec
+             for i in range(len(runs))]
+    for a, b in zip(jumped, jumped[1:]):
+        since = sum(runs[i].sim_time for i in range(a + 1, b + 1))
+        assert abs((ended[b] - ended[a]) - since) < 1e-6, (a, b, ended, since)
 
 
 def test_killed_sim_node_leaves_a_missing_verdict(start_stack, stack_client):

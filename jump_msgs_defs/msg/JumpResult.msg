@@ -7,7 +7,7 @@ uint8 STATUS_DIVERGED = 3    # the simulation diverged (NaN, or a MuJoCo warning
 uint8 STATUS_CANCELLED = 4   # the goal was cancelled half way
 uint8 STATUS_TIMEOUT = 5     # sim time ran out before the run ended
 
-std_msgs/Header header       # stamp: wall time of the sim node when the run ended
+std_msgs/Header header       # stamp: sim clock (/clock) at the end of the run; nothing ran: the sim clock then
 string design_id
 uint8 status                 # STATUS_*
 string message

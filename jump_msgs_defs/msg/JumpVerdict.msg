@@ -1,6 +1,6 @@
 # The monitor's check of one measured jump against its design's prediction.
 # Relative errors are (measured - predicted) / predicted; a check passes when |error| <= tolerance.
-std_msgs/Header header
+std_msgs/Header header       # stamp: its result's (the sim clock); a missing result: the last phase event heard, else the monitor's clock
 string design_id
 bool passed                  # every check passed
 bool missing                 # no result arrived within the monitor's timeout

@@ -47,6 +47,8 @@ class MonitorNode(Node):
             description="expect a result for every design heard (sim node in auto mode)"))
         self._designs: "collections.OrderedDict[str, DesignMsg]" = collections.OrderedDict()
         self._deadlines: dict[str, float] = {}  # design id -> monotonic time it is missing
+        # design id -> sim-clock stamp of the last phase event of its run under way
+        self._last_heard: dict[str, object] = {}
         # Runs that are over (result heard, or their last phase event, SETTLED or ENDED): a
         # phase event of theirs that arrives after the result (the two topics are not ordered)
         # must not re-arm a deadline. A new run starts CROUCHED.
@@ -87,6 +89,7 @@ class MonitorNode(Node):
             self._finished.pop(state.design_id, None)
         if state.design_id in self._finished:
             return
+        self._last_heard[state.design_id] = state.header.stamp
         if state.phase in (JumpState.PHASE_SETTLED, JumpState.PHASE_ENDED):
             # The run is over and its result follows at once. This also keeps a monitor that
             # starts late, and receives the sim node's last phase events (transient local),
@@ -99,6 +102,7 @@ class MonitorNode(Node):
     def _finish(self, design_id: str) -> None:
         """A run of this design is over: no deadline, and its late phase events are ignored."""
         self._deadlines.pop(design_id, None)
+        self._last_heard.pop(design_id, None)
         self._finished[design_id] = None
         while len(self._finished) > KEPT_DESIGNS:
             self._finished.popitem(last=False)
@@ -124,7 +128,7 @@ class MonitorNode(Node):
         except Exception as error:  # noqa: BLE001 - a bad result must not stop the monitor
             values = {"passed": False, "reason": f"FAIL: the result could not be judged: "
                                                  f"{type(error).__name__}: {error}"}
-        self._publish(result.design_id, values)
+        self._publish(result.design_id, values, result.header.stamp)
 
     def _check_missing(self) -> None:
         now = time.monotonic()
@@ -135,11 +139,13 @@ class MonitorNode(Node):
                 self._publish(design_id, {
                     "passed": False, "missing": True,
                     "reason": f"MISSING: no result for design {design_id} within {timeout:g} s "
-                              "(sim node gone or stuck?)"})
+                              "(sim node gone or stuck?)"}, self._last_heard.pop(design_id, None))
 
-    def _publish(self, design_id: str, values: dict) -> None:
+    def _publish(self, design_id: str, values: dict, stamp=None) -> None:
+        """The verdict, stamped on the sim clock of what it reports (its result's stamp, or for
+        a missing result the last phase event heard of the run), else on this node's clock."""
         verdict = verdict_msg(design_id, values)
-        verdict.header.stamp = self.get_clock().now().to_msg()
+        verdict.header.stamp = stamp if stamp is not None else self.get_clock().now().to_msg()
         self._verdict_pub.publish(verdict)
         # a leg that buckles during the push breaks the robot before it leaves the ground;
         # one that buckles at landing, after the jump it was designed for

@@ -333,7 +333,7 @@ class SimNode(Node):
         except ValueError as error:
             result = JumpResult(design_id=design.design_id, status=Status.REJECTED,
                                 message=str(error), design=design)
-            result.header.stamp = self.get_clock().now().to_msg()
+            result.header.stamp = _stamp(self._sim_clock)  # nothing ran: the sim clock now
             self._result_pub.publish(result)
             self.get_logger().warning(f"design {design.design_id}: refused: {error}")
             return result
@@ -370,7 +370,8 @@ class SimNode(Node):
             outcome = run_jump(robot, config, on_sample, on_phase, stop)
         self._sim_clock = offset + outcome.sim_time
         result = convert.result_msg(outcome, design)
-        result.header.stamp = self.get_clock().now().to_msg()
+        # on the sim clock, as the run's streams: at the end of what it reports
+        result.header.stamp = _stamp(self._sim_clock)
         self._result_pub.publish(result)
         self.get_logger().info(
             f"design {design_id}: {outcome.status.name} h_max = {outcome.h_max:.6g} m "
