@@ -95,7 +95,8 @@ def test_the_launch_file_s_params_file_is_read_as_jumpctl_up_reads_it(tmp_path):
                         ("/**:\n  ros__parameters: {typo: 1.0}\n", "typo"),
                         # rclpy refuses an integer for a double: so does the check
                         ("sim_node:\n  ros__parameters: {joint_state_rate: 100}\n",
-                         "write 100.0")]:
+                         "write 100.0"),
+                        ("sweep_node:\n  ros__parameters: {workers: '2'}\n", "workers")]:
         mine.write_text(text)
         try:
             load_params_file(str(mine))

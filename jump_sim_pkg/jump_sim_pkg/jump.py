@@ -96,8 +96,9 @@ def _foot_time(robot: RobotSpec, config: SimConfig) -> float:
     """The shortest time constant of a foot's contact [scaled], as the stop's sets the steps:
     of the spring on the leg alone and on the held robot, and of MuJoCo's solref for each
     (which a high damping ratio or a light leg under a heavy body shortens, and which MuJoCo
-    would raise to 2 steps, softening the pad: at m^ = 20 with zeta_foot = 3 the locked landing
-    read 37 % low). inf without a foot: the column's hard contact is the stop's stiffness."""
+    would raise to 2 steps, softening the pad: at m^ = 20 with zeta_foot = 3, on the stop's
+    steps alone, the locked landing comes out 37 % low). inf without a foot: the column's hard
+    contact is the stop's stiffness."""
     if not robot.has_foot:
         return math.inf
     r = ScaledRobot.of(robot, config.force_scale)
@@ -162,8 +163,8 @@ class JumpSimulation:
         self.mid_stroke_dt = 0.0
         # Not with a foot either: the hold gives under its load by what the coarse steps leave
         # of its stiffness, which the column's hard contact covers, but a foot's pad, carrying
-        # its load as a spring, does not (the leg sank 6 times its static deflection, and
-        # sprang back as it was let go).
+        # its load as a spring, does not (under the hold its leg sinks some 6 times the pad's
+        # static deflection).
         if config.timestep <= 0.0 and not robot.has_foot:
             mid = min(self.time_scales.stroke / MID_STROKE_STEPS,
                       MID_STROKE_CONTACT_TIMES * self.time_scales.contact)
@@ -298,7 +299,7 @@ class JumpSimulation:
         """The leg back on the ground contact alone, with the fine Euler steps, where the
         hold took it: the hold gives under its load by what the coarse steps leave of its
         stiffness (2.2e-7 l at 0.1 m, m^ = 20, J^ = 0.05), and the contact, let go with that
-        much more penetration, kicked the leg up at 1.24 times the stroke's load."""
+        much more penetration, would kick the leg up at 1.24 times the stroke's load."""
         self.qpos[self._leg_q] = self.model.eq_data[self._hold][0]
         self.qvel[self._leg_v] = 0.0
         self.data.eq_active[self._hold] = 0

@@ -178,6 +178,11 @@ class TimeScales:
 FOOT_IMPEDANCE = 1e-4  # [-]
 
 
+def solimp_of(impedance: float) -> list[float]:
+    """MuJoCo solimp of a constant impedance d (d0 = dwidth): the same blend at any depth."""
+    return [impedance, impedance, 0.001, 0.5, 2.0]
+
+
 def contact_mass_ratio(impedance: float) -> float:
     """How much stronger MuJoCo's contact acts than its solref says [-]. MuJoCo blends a soft
     constraint with the free motion by the impedance d only where its estimate of the
@@ -210,7 +215,7 @@ class GroundContact:
 
     @property
     def solimp(self) -> list[float]:
-        return [self.impedance, self.impedance, 0.001, 0.5, 2.0]
+        return solimp_of(self.impedance)
 
     def solref(self, leg_mass: float, body_mass: float, stroke_held: bool) -> list[float]:
         """solref_for() this contact under the leg alone (the stroke free: the body acts on
@@ -294,7 +299,7 @@ def build_spec(robot: RobotSpec, force_scale: float, timestep: float,
     length = robot.leg_length / units.length  # the leg, in these units (1 when scaled)
     gravity = robot.gravity / (units.length / units.time ** 2)
     inertia_scale = length ** 2  # the (unused) inertias: mass times length squared
-    impedance = [CONSTRAINT_IMPEDANCE, CONSTRAINT_IMPEDANCE, 0.001, 0.5, 2.0]
+    impedance = solimp_of(CONSTRAINT_IMPEDANCE)
     # the crouched robot, all of it, rests on the ground contact
     contact = GroundContact.of(r, robot, damping_ratio)
     ground_solref = contact.crouched_solref(m_l, m_b)

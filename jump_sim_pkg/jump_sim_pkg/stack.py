@@ -165,7 +165,8 @@ def load_params_file(path: str) -> dict[str, dict]:
                 # reads 6.9e10 as a string where rcl reads a double.
                 wrong = (isinstance(value, bool) != isinstance(typed, bool)
                          or (isinstance(typed, str) and not isinstance(value, str))
-                         or (isinstance(typed, float) and isinstance(value, int)))
+                         or (isinstance(typed, float) and isinstance(value, int))
+                         or (type(typed) is int and isinstance(value, str)))
                 if wrong:
                     raise ValueError(f"{label}: is {declared[param].__name__}, got {value!r}"
                                      + (f" (write {float(value)!r})"
