@@ -166,8 +166,8 @@ class _StatePublisher:
 
 class _MarkerPublisher:
     """The robot's MarkerArray (jump_sim_pkg.markers) on the JointState grid, while somebody
-    subscribes (counted as _StatePublisher counts its readers). Published as a message object:
-    a few per millisecond of sim time, and only for a viewer."""
+    subscribes (counted as _StatePublisher counts its readers). Published as a message object,
+    not encoded by hand: at most one a state sample, and only while a viewer reads them."""
 
     def __init__(self, publisher, robot, offset: float, period: float) -> None:
         self._pub = publisher
