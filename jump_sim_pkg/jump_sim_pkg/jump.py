@@ -92,17 +92,15 @@ def _column_load(ground: float, stroke_force: float, stop_force: float) -> float
     return max(ground, stroke_force + stop_force, 0.0)
 
 
-def _foot_time(robot: RobotSpec, config: SimConfig) -> float:
+def _foot_time(r: ScaledRobot, contact: GroundContact) -> float:
     """The shortest time constant of a foot's contact [scaled], as the stop's sets the steps:
     of the spring on the leg alone and on the held robot, and of MuJoCo's solref for each
     (which a high damping ratio or a light leg under a heavy body shortens, and which MuJoCo
     would raise to 2 steps, softening the pad: at m^ = 20 with zeta_foot = 3, on the stop's
     steps alone, the locked landing comes out 37 % low). inf without a foot: the column's hard
     contact is the stop's stiffness."""
-    if not robot.has_foot:
+    if not contact.is_pad:
         return math.inf
-    r = ScaledRobot.of(robot, config.force_scale)
-    contact = GroundContact.of(r, robot, config.damping_ratio)
     times = []
     for mass, held in ((r.leg_mass, False), (r.leg_mass + r.body_mass, True)):
         times += [math.sqrt(mass / r.contact_stiffness),
@@ -136,6 +134,8 @@ class JumpSimulation:
         self.config = config
         self.scale = Scale.of(robot)
         self.time_scales = TimeScales.of(robot, config.force_scale)
+        self.scaled = ScaledRobot.of(robot, config.force_scale)
+        self.contact = GroundContact.of(self.scaled, robot, config.damping_ratio)
         if config.timestep > 0.0:
             self.dt = config.timestep / self.scale.time
         else:
@@ -143,7 +143,7 @@ class JumpSimulation:
             # a damping ratio above 1 shortens the solref time constant (robot.solref_for)
             self.dt = min(ts.stop / (STEPS_PER_STOP_TIME * max(1.0, config.damping_ratio)),
                           ts.stroke / STEPS_PER_STROKE, ts.fall / STEPS_PER_FALL_TIME,
-                          _foot_time(robot, config) / STEPS_PER_STOP_TIME)
+                          _foot_time(self.scaled, self.contact) / STEPS_PER_STOP_TIME)
             if not self.dt >= MIN_TIMESTEP:
                 raise ValueError(
                     f"timestep: this robot's time scales (stroke {ts.stroke * self.scale.time:.3g}"
@@ -193,9 +193,7 @@ class JumpSimulation:
                             + self._body_share * self.body_offset)
         scale = self.scale
         self._si = (scale.time, scale.length, scale.velocity, scale.force)  # scaled -> SI
-        self.scaled = ScaledRobot.of(robot, config.force_scale)
         self.force = self.scaled.force  # [scaled]
-        self.contact = GroundContact.of(self.scaled, robot, config.damping_ratio)
         self.contact_stiffness = robot.contact_stiffness  # [N/m], see robot.solref_for
         self.stop_stiffness = robot.axial_stiffness  # [N/m]
         # MjData's arrays, resolved once (each attribute access builds a new numpy view)

@@ -10,7 +10,7 @@ from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from jump_sim_pkg.outcome import Sample
-from jump_sim_pkg.robot import BODY_HALF_SIZE, COLUMN_DRAWN_RADIUS, RobotSpec
+from jump_sim_pkg.robot import BODY_HALF_SIZE, RobotSpec, drawn_column_radius
 
 FRAME = "world"
 NAMESPACE = "jump_robot"
@@ -26,7 +26,7 @@ class RobotMarkers:
 
     def __init__(self, robot: RobotSpec) -> None:
         l = robot.leg_length
-        drawn = 2.0 * max(0.5 * robot.leg_diameter, COLUMN_DRAWN_RADIUS * l)
+        drawn = 2.0 * drawn_column_radius(0.5 * robot.leg_diameter, l)
         box = BODY_HALF_SIZE * l
         self.leg_length = l
         self._leg = self._marker(0, Marker.CYLINDER, Vector3(x=drawn, y=drawn, z=l), LEG_COLOR)

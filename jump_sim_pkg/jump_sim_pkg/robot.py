@@ -36,6 +36,12 @@ BODY_HALF_SIZE = 0.08  # [l]
 COLUMN_DRAWN_RADIUS = 0.025  # [l]
 
 
+def drawn_column_radius(leg_radius: float, leg_length: float) -> float:
+    """The column's radius as drawn (the sim's model, the markers): its own, or at least
+    COLUMN_DRAWN_RADIUS leg lengths [in the unit of both]."""
+    return max(leg_radius, COLUMN_DRAWN_RADIUS * leg_length)
+
+
 @dataclasses.dataclass(frozen=True)
 class RobotSpec:
     """The physical robot to simulate, SI units (from a design)."""
@@ -217,6 +223,11 @@ class GroundContact:
     def solimp(self) -> list[float]:
         return solimp_of(self.impedance)
 
+    @property
+    def is_pad(self) -> bool:
+        """A foot's pad (a spring under a load), not the column's hard contact."""
+        return self.impedance == FOOT_IMPEDANCE
+
     def solref(self, leg_mass: float, body_mass: float, stroke_held: bool) -> list[float]:
         """solref_for() this contact under the leg alone (the stroke free: the body acts on
         the leg through the actuator only) or under the whole robot, the stroke held by a hard
@@ -234,7 +245,7 @@ class GroundContact:
         spring's. The column's hard contact: on the whole robot's mass with the single-body
         ratio throughout, as every figure of the paper's designs was measured with; it passes
         nearly all of a load at once, so its tuning shows only in impacts."""
-        if self.impedance != CONSTRAINT_IMPEDANCE:
+        if self.is_pad:
             return self.solref(leg_mass, body_mass, stroke_held=True)
         return solref_for(leg_mass + body_mass, self.stiffness, self.damping_ratio,
                           contact_mass_ratio(self.impedance))
@@ -344,7 +355,7 @@ def build_spec(robot: RobotSpec, force_scale: float, timestep: float,
                  solref=ground_solref, solimp=contact.solimp, rgba=[0.55, 0.55, 0.6, 1])
     leg.add_geom(name="column", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
                  fromto=[0.0, 0.0, foot, 0.0, 0.0, length],
-                 size=[max(radius, COLUMN_DRAWN_RADIUS * length), 0.0, 0.0], contype=0,
+                 size=[drawn_column_radius(radius, length), 0.0, 0.0], contype=0,
                  conaffinity=0, rgba=[0.35, 0.6, 1.0, 1])
 
     box = BODY_HALF_SIZE * length
