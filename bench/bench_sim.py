@@ -1,11 +1,13 @@
 """One jump at l = 1 m through the sim node against the same MuJoCo model stepped in a bare
-Python loop, in one run; and `./jumpctl jump` latency with the stack up.
+Python loop, in one run; whether a Python subscriber gets every trajectory of 100 jumps in a
+row; and `./jumpctl jump` latency with the stack up.
 
-State at 1 kHz is measured three ways: with nobody subscribed, when the sim node samples the
-state at 1 kHz but publishes none of it (a stream with no reader is skipped); with one idle
-reader of /jump/state in another process (state_listener.py), when every sample goes out once
-and rmw_fastrtps delivers it; and with one idle reader of each stream, when every sample goes
-out twice (JumpState, JointState); and that with JointState at 100 Hz (joint_state_rate).
+The sim node samples the state at 1 kHz of sim time (sample_rate) and publishes every sample
+in the run's one JumpTrajectory, and the live streams at publish_rate. Measured with nobody
+subscribed (a stream with no reader is skipped), with one idle reader of each stream in
+another process (state_listener.py: /jump/state, /joint_states, /clock, /jump/trajectory),
+where rmw_fastrtps delivers every message, at the default publish_rate of 100 Hz and at
+1 kHz; and with sample_rate 0 (no samples at all).
 
 The node and the bare loop take turns, one jump each per round, so both meet the same quick
 and slow spells of a shared machine: each line gives the best of REPEAT and the median of
@@ -13,6 +15,7 @@ the per-round ratios. The bare loop repeats the node's own schedule (its Euler a
 and timesteps, from the run's result), so each node setting is compared with its own steps.
 """
 
+import json
 import pathlib
 import statistics
 import subprocess
@@ -23,6 +26,7 @@ import mujoco
 
 from common import robot_of  # (and the domain and discovery range)
 from jump_design_pkg import model
+from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import JumpResult, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
 from jump_sim_pkg.client import StackClient
@@ -105,18 +109,48 @@ def jumpctl_latency() -> None:
           f" (min {min(latencies):.2f} s) over {REPEAT}")
 
 
+def trajectories_of_a_burst(client: StackClient, jumps: int = 100) -> None:
+    """`jumps` goals sent at once, run back to back, with a Python subscriber of the
+    trajectories in another process (trajectory_listener.py): did it get every sample?"""
+    designs = [client.design(ComputeDesign.Request(jump_rate=0.92, leg_length=0.02 + 0.002 * k,
+                                                   mass_rate=1.9)).design
+               for k in range(jumps)]
+    listening = subprocess.Popen([sys.executable, str(ROOT / "bench" / "trajectory_listener.py"),
+                                  "120", str(jumps)], stdout=subprocess.PIPE, text=True)
+    assert listening.stdout.readline().strip() == "subscribed"
+    time.sleep(3.0)  # matched on its own
+    goals = [client._action.send_goal_async(SimulateJump.Goal(design=d, settings=SimSettings(),
+                                                              include_trajectory=True))
+             for d in designs]
+    t0 = time.perf_counter()
+    assert all(client.wait(goal, 60.0) for goal in goals)
+    answers = [goal.result().get_result_async() for goal in goals]
+    assert all(client.wait(answer, 120.0) for answer in answers)
+    wall = time.perf_counter() - t0
+    runs = [answer.result().result.result for answer in answers]
+    got = json.loads(listening.stdout.readline())
+    listening.wait()
+    # the samples each run took, as its goal's result carries them
+    expected = {answer.result().result.result.design_id: len(answer.result().result.trajectory.time)
+                for answer in answers}
+    complete = [i for i, n in expected.items() if i in got and got[i]["samples"] == n]
+    samples = sum(entry["samples"] for entry in got.values())
+    print(f"trajectories of {jumps} jumps in a row ({wall:.2f} s for "
+          f"{sum(r.sim_time for r in runs):.1f} s of sim time): {len(got)} received by a Python subscriber in another process, "
+          f"{len(complete)} with every sample its goal's result has ({samples} samples, largest gap "
+          f"{1e3 * max(e['largest_gap'] for e in got.values()):.2f} ms)")
+
+
 def main() -> None:
     print(f"one jump at l = 1 m, Table II design; best of {REPEAT} in turns with a bare "
           f"Python loop of mj_step over the same steps")
     core_runs()
-    both = ("/jump/state", "/joint_states")
+    every = ("/jump/state", "/joint_states", "/clock", "/jump/trajectory")
     for label, params, read in (
-            ("sim node, 1 kHz, nobody subscribed:", {"publish_rate": 1000.0}, ()),
-            ("  the same, /jump/state read:", {"publish_rate": 1000.0}, ("/jump/state",)),
-            ("  the same, both streams read:", {"publish_rate": 1000.0}, both),
-            ("  both read, joint_state_rate 100 Hz:",
-             {"publish_rate": 1000.0, "joint_state_rate": 100.0}, both),
-            ("sim node, publish_rate 0:", {"publish_rate": 0.0}, ())):
+            ("sim node, defaults, nobody subscribed:", {}, ()),
+            ("  the same, each stream read:", {}, every),
+            ("  publish_rate 1 kHz, each stream read:", {"publish_rate": 1000.0}, every),
+            ("sim node, sample_rate 0:", {"sample_rate": 0.0}, ())):
         with Stack(params={"sim_node": params}, log_file=subprocess.DEVNULL):
             with StackClient("bench_sim") as client:
                 assert client.stack_ready(30.0)
@@ -138,7 +172,8 @@ def main() -> None:
                       f"{run.flight_steps} RK4 of {run.settings.flight_timestep:.3g} s; bare loop "
                       f"{min(bares) * 1e3:.1f} ms")
                 print(line("  action round trip:", trips, bares, run.sim_time))
-                if params["publish_rate"] > 0.0:
+                if not params:
+                    trajectories_of_a_burst(client)
                     jumpctl_latency()
 
 

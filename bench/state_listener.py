@@ -1,8 +1,8 @@
-"""A process that subscribes to the sim node's state streams (sensor QoS) for SECONDS and never
-takes a message: each stream then has one matched reader, so the sim node's publishers really
-deliver, while this process stays idle and does not compete for the CPU.
+"""A process that subscribes to the sim node's streams (with their publishers' QoS) for
+SECONDS and never takes a message: each stream then has one matched reader, so the sim node's
+publishers really deliver, while this process stays idle and does not compete for the CPU.
 
-    python state_listener.py SECONDS [TOPIC ...]   (default: /jump/state /joint_states)
+    python state_listener.py SECONDS [TOPIC ...]   (default: every stream below)
 """
 
 import sys
@@ -10,11 +10,15 @@ import time
 
 import common  # noqa: F401  (domain and discovery range)
 import rclpy
-from jump_design_pkg.qos import SENSOR_STATE
-from jump_msgs_defs.msg import JumpState
+from jump_design_pkg import wire
+from jump_msgs_defs.msg import JumpState, JumpTrajectory
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-STREAMS = {"/jump/state": JumpState, "/joint_states": JointState}
+STREAMS = {wire.STATE_TOPIC: (JumpState, wire.STATE_QOS),
+           wire.JOINT_STATES_TOPIC: (JointState, wire.JOINT_STATES_QOS),
+           wire.CLOCK_TOPIC: (Clock, wire.CLOCK_QOS),
+           wire.TRAJECTORY_TOPIC: (JumpTrajectory, wire.TRAJECTORY_QOS)}
 
 
 def main() -> None:
@@ -22,7 +26,8 @@ def main() -> None:
     rclpy.init()
     node = rclpy.create_node("bench_state_listener")
     for topic in topics:
-        node.create_subscription(STREAMS[topic], topic, lambda msg: None, SENSOR_STATE)
+        msg_type, qos = STREAMS[topic]
+        node.create_subscription(msg_type, topic, lambda msg: None, qos)
     print("subscribed", flush=True)
     time.sleep(seconds)  # never spun: DDS delivers, nothing is taken
     node.destroy_node()

@@ -11,6 +11,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Design.msg"
   "msg/SimSettings.msg"
   "msg/JumpState.msg"
+  "msg/JumpTrajectory.msg"
   "msg/JumpResult.msg"
   "msg/JumpVerdict.msg"
   "srv/ComputeDesign.srv"

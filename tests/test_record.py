@@ -65,6 +65,13 @@ def test_a_recorded_jump_reads_back_with_an_independent_reader(start_stack, stac
     assert [seconds(p.header.stamp) for p in ours] == sorted(seconds(p.header.stamp) for p in ours)
     assert abs(seconds(result.header.stamp) - end) < 1e-6 and end - start > 0.4
     assert seconds(verdict.header.stamp) == seconds(result.header.stamp)
+    # the run's every sample, in one message stamped at its end, counted from its start
+    (trajectory,) = [m.ros_msg for m in messages["/jump/trajectory"]]
+    assert trajectory.design_id == design_id
+    assert seconds(trajectory.header.stamp) == seconds(result.header.stamp)
+    assert abs(seconds(trajectory.start) + result.sim_time - seconds(result.header.stamp)) < 1e-9
+    assert len(trajectory.time) >= 0.999 * result.sim_time / trajectory.sample_period
+    assert len(trajectory.leg_force) == len(trajectory.time)
     jump_status = [m.ros_msg for m in messages["/diagnostics"]
                    if any(s.hardware_id == design_id for s in m.ros_msg.status)]
     assert [seconds(a.header.stamp) for a in jump_status] == [seconds(verdict.header.stamp)]

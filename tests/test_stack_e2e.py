@@ -1,5 +1,6 @@
 """The whole stack end to end: real design, sim and monitor nodes, each in its own process."""
 
+import csv
 import json
 import os
 import threading
@@ -10,13 +11,16 @@ import pytest
 from action_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from jump_design_pkg import model
-from jump_design_pkg.qos import KEPT_RESULTS, PHASE_EVENTS, RELIABLE_EVENTS, SENSOR_STATE
+from jump_design_pkg.qos import (KEPT_RESULTS, KEPT_TRAJECTORIES, PHASE_EVENTS, RELIABLE_EVENTS,
+                                 SENSOR_STATE)
 from jump_msgs_defs.action import SimulateJump
-from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
+from jump_msgs_defs.msg import JumpResult, JumpState, JumpTrajectory, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
 from rcl_interfaces.srv import GetParameters
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+
+from jump_sim_pkg import convert
 
 from conftest import run_jumpctl
 
@@ -48,15 +52,17 @@ def assert_on_grid(times: list[float], period: float) -> None:
 def test_jump_passes_and_streams_state(start_stack, stack_client):
     start_stack()
     assert stack_client.stack_ready(READY)
-    states, joints, diagnostics, clocks = [], [], [], []
+    states, joints, diagnostics, clocks, trajectories = [], [], [], [], []
     node = stack_client.node
     node.create_subscription(JumpState, "/jump/state", states.append, SENSOR_STATE)
+    node.create_subscription(JumpTrajectory, "/jump/trajectory", trajectories.append,
+                             KEPT_TRAJECTORIES)
     node.create_subscription(Clock, "/clock", clocks.append, SENSOR_STATE)
     node.create_subscription(JointState, "/joint_states", joints.append, SENSOR_STATE)
     node.create_subscription(DiagnosticArray, "/diagnostics", diagnostics.append, RELIABLE_EVENTS)
     time.sleep(1.0)  # let the new subscriptions match
     d = design(stack_client)
-    result = stack_client.simulate(d, SimSettings())
+    result = stack_client.simulate(d, SimSettings(), include_trajectory=True)
     assert result.success, result.message
     r = result.result
     assert r.design_id == d.design_id and r.mujoco_version
@@ -71,8 +77,27 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
     assert all(b > a for a, b in zip(stamps, stamps[1:]))
     assert max(s.com_height for s in ours) > ours[0].com_height + 0.5 * d.predicted_h_max
     assert joints and list(joints[-1].name) == ["leg_z", "stroke"]
-    # both streams are serialized by the node itself (jump_sim_pkg.cdr): they agree sample by
-    # sample as the subscriber's deserializer reads them
+    # the live stream at the default 100 Hz of sim time
+    assert_on_grid(stamps, 0.01)
+    # the run's trajectory: every sample, 1 ms of sim time apart, from the start to the end;
+    # the same in the action's result and on the topic, stamped at the run's end
+    (trajectory,) = [t for t in trajectories if t.design_id == d.design_id]
+    assert trajectory == result.trajectory
+    assert trajectory.header.stamp == r.header.stamp and trajectory.sample_period == 1e-3
+    times = list(trajectory.time)
+    assert 0.0 < times[0] < 1e-3 and r.sim_time - 1e-3 <= times[-1] <= r.sim_time  # steps'
+    assert all(abs(b - a - 1e-3) < 1.01e-3 and b > a for a, b in zip(times, times[1:]))
+    assert len(times) >= 0.999 * r.sim_time / 1e-3
+    start = trajectory.start.sec + 1e-9 * trajectory.start.nanosec
+    assert abs(start + r.sim_time - (r.header.stamp.sec + 1e-9 * r.header.stamp.nanosec)) < 1e-9
+    # each live sample is one of the trajectory's, value for value
+    row = {round(start + t, 9): k for k, t in enumerate(times)}
+    for state in ours:
+        k = row[round(stamps[ours.index(state)], 9)]
+        assert state.phase == trajectory.phase[k]
+        for field in ("body_height", "leg_height", "com_velocity", "ground_force"):
+            assert getattr(state, field) == getattr(trajectory, field)[k], field
+    # both streams come from the same samples
     by_stamp = {(s.header.stamp.sec, s.header.stamp.nanosec): s for s in ours}
     paired = [(j, by_stamp[(j.header.stamp.sec, j.header.stamp.nanosec)]) for j in joints
               if (j.header.stamp.sec, j.header.stamp.nanosec) in by_stamp]
@@ -108,7 +133,7 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
 
 
 def test_joint_states_at_a_rate_of_their_own(start_stack, stack_client):
-    start_stack(params={"sim_node": {"joint_state_rate": 50.0}})
+    start_stack(params={"sim_node": {"publish_rate": 1000.0, "joint_state_rate": 50.0}})
     assert stack_client.stack_ready(READY)
     states, joints = [], []
     stack_client.node.create_subscription(JumpState, "/jump/state", states.append,
@@ -120,13 +145,48 @@ def test_joint_states_at_a_rate_of_their_own(start_stack, stack_client):
     assert result.success, result.message
     stamp = lambda msg: msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec  # noqa: E731
     assert_on_grid([stamp(j) for j in joints], 0.02)
-    # the state stream keeps publish_rate (1 kHz): its shortest gap is 1 ms
+    # the state stream keeps publish_rate, 1 kHz: its shortest gap is 1 ms
     ours = [stamp(s) for s in states if s.design_id == result.result.design_id]
     assert min(b - a for a, b in zip(ours, ours[1:])) < 1.5e-3
 
 
+def test_a_python_subscriber_gets_every_sample_of_every_jump_of_a_burst(start_stack,
+                                                                       stack_client):
+    # 30 goals at once, run back to back as fast as MuJoCo goes: one trajectory message each,
+    # reliable, every sample in it; the goals that asked carry the same in their result
+    start_stack()
+    assert stack_client.stack_ready(READY)
+    trajectories = []
+    stack_client.node.create_subscription(JumpTrajectory, "/jump/trajectory",
+                                          trajectories.append, KEPT_TRAJECTORIES)
+    time.sleep(1.0)
+    designs = [design(stack_client, l=0.02 + 0.001 * k) for k in range(30)]
+    goals = [stack_client._action.send_goal_async(SimulateJump.Goal(
+        design=d, settings=SimSettings(), include_trajectory=k % 2 == 0))
+        for k, d in enumerate(designs)]
+    deadline = time.monotonic() + 60.0
+    while not all(goal.done() for goal in goals) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    results = [goal.result().get_result_async() for goal in goals]
+    while not all(r.done() for r in results) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    answers = [r.result().result for r in results]
+    assert all(a.success for a in answers), [a.message for a in answers]
+    while len(trajectories) < 30 and time.monotonic() < deadline:
+        time.sleep(0.01)
+    by_id = {t.design_id: t for t in trajectories}
+    assert sorted(by_id) == sorted(d.design_id for d in designs)
+    for k, answer in enumerate(answers):
+        got = by_id[answer.result.design_id]
+        n = len(got.time)
+        assert n >= 0.999 * answer.result.sim_time / 1e-3 and n == len(got.ground_force)
+        assert all(b > a for a, b in zip(got.time, got.time[1:]))
+        assert max(b - a for a, b in zip(got.time, got.time[1:])) < 2.01e-3
+        assert answer.trajectory == (got if k % 2 == 0 else JumpTrajectory())
+
+
 def test_a_stream_subscribed_during_a_run_is_published_from_then_on(start_stack, stack_client):
-    # A stream with no reader is not published (sim_node._StatePublisher); a reader that
+    # A stream with no reader is not published (sim_node._Grid); a reader that
     # comes during a run must start receiving within that run.
     start_stack(params={"sim_node": {"real_time_factor": 0.5}})  # a 1 m jump takes 3 s
     assert stack_client.stack_ready(READY)
@@ -147,7 +207,7 @@ def test_a_stream_subscribed_during_a_run_is_published_from_then_on(start_stack,
     result = ended.result().result
     assert result.success, result.message
     ours = [s for s in states if s.design_id == d.design_id]
-    assert len(ours) > 100, len(ours)  # 1 kHz of sim time, at half of real time
+    assert len(ours) > 30, len(ours)  # 100 Hz of sim time, at half of real time
     last = ours[-1].header.stamp.sec + 1e-9 * ours[-1].header.stamp.nanosec
     assert ours[-1].phase >= JumpState.PHASE_LANDING and last > 1.0
 
@@ -333,10 +393,23 @@ def test_auto_mode_simulates_every_design(start_stack, stack_client):
 def test_jumpctl_jump_exit_codes_json_and_render(start_stack, stack_client, tmp_path):
     start_stack()
     assert stack_client.stack_ready(READY)  # jumpctl must find this stack, not start its own
+    samples = tmp_path / "jump.csv"
     passed = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.1", "--mass-rate",
-                         "1.9", "--json")
+                         "1.9", "--json", "--trajectory", str(samples))
     assert passed.returncode == 0, passed.stderr
     report = json.loads(passed.stdout)
+    # every sample of the run, as CSV: the rise it measured is in its CoM column
+    with open(samples, newline="") as table:
+        rows = list(csv.DictReader(table))
+    assert list(rows[0]) == ["time", "phase", *convert.STATE_FIELDS]
+    assert len(rows) >= 0.999 * report["sim"]["sim_time"] / 1e-3
+    com = [float(row["com_height"]) for row in rows]
+    lift_off = report["sim"]["t_liftoff"]
+    at_lift_off = min(rows, key=lambda row: abs(float(row["time"]) - lift_off))
+    rise = max(com) - float(at_lift_off["com_height"])
+    assert abs(rise / report["sim"]["h_max"] - 1.0) < 0.01, (rise, report["sim"]["h_max"])
+    assert {int(row["phase"]) for row in rows} >= {JumpState.PHASE_STROKE,
+                                                   JumpState.PHASE_FLIGHT}
     assert set(report) == {"design", "sim", "verdict"}
     assert report["verdict"]["passed"] is True
     assert abs(report["sim"]["h_max"] / report["design"]["h_max"] - 1.0) < 0.005
@@ -353,6 +426,9 @@ def test_jumpctl_jump_exit_codes_json_and_render(start_stack, stack_client, tmp_
     assert film.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and film.stat().st_size > 50_000
     refused = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "-1")
     assert refused.returncode == 2 and "leg_length" in refused.stderr
+    refused = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.1",
+                          "--trajectory", str(tmp_path / "jump.txt"))
+    assert refused.returncode == 2 and "--trajectory" in refused.stderr
 
 
 def test_a_leg_that_buckles_in_the_push_leads_the_verdict_and_fails_strict(start_stack,

@@ -26,6 +26,11 @@ KEPT_RESULTS = _reliable(50, DurabilityPolicy.TRANSIENT_LOCAL)
 # matches the sim node late, after a run began, still learns that the run is under way.
 PHASE_EVENTS = _reliable(50, DurabilityPolicy.TRANSIENT_LOCAL)
 
+# Trajectories, one message a run with every sample of it: reliable, so that none is lost, and
+# the last ones kept (transient local) for a subscriber that comes after its run. Each holds
+# some 3000 samples of 10 floats at 1 m: 32 of them are a few MB.
+KEPT_TRAJECTORIES = _reliable(32, DurabilityPolicy.TRANSIENT_LOCAL)
+
 # Verdicts: reliable, and kept (transient local) so that a client whose subscription is matched
 # only after the verdict went out, or that asks later, still receives it.
 KEPT_VERDICTS = _reliable(100, DurabilityPolicy.TRANSIENT_LOCAL)

@@ -1,8 +1,9 @@
 """The stack's wire contract: every topic, service and action name beside its QoS, in one
 place that nodes and clients import (a node never imports another node for a name)."""
 
-from jump_design_pkg.qos import (ACTION_REQUESTS, KEPT_RESULTS, KEPT_VERDICTS, LATCHED_DESIGN,
-                                 MARKERS, PHASE_EVENTS, RELIABLE_EVENTS, SENSOR_STATE)
+from jump_design_pkg.qos import (ACTION_REQUESTS, KEPT_RESULTS, KEPT_TRAJECTORIES, KEPT_VERDICTS,
+                                 LATCHED_DESIGN, MARKERS, PHASE_EVENTS, RELIABLE_EVENTS,
+                                 SENSOR_STATE)
 
 # The service (rclpy's default QoS for services) and the actions.
 DESIGN_SERVICE = "/jump/compute_design"  # jump_msgs_defs/srv/ComputeDesign
@@ -18,6 +19,7 @@ DESIGN_TOPIC, DESIGN_QOS = "/jump/design", LATCHED_DESIGN  # msg/Design
 STATE_TOPIC, STATE_QOS = "/jump/state", SENSOR_STATE  # msg/JumpState
 PHASE_TOPIC, PHASE_QOS = "/jump/phase", PHASE_EVENTS  # msg/JumpState at phase changes
 RESULT_TOPIC, RESULT_QOS = "/jump/result", KEPT_RESULTS  # msg/JumpResult
+TRAJECTORY_TOPIC, TRAJECTORY_QOS = "/jump/trajectory", KEPT_TRAJECTORIES  # msg/JumpTrajectory
 VERDICT_TOPIC, VERDICT_QOS = "/jump/verdict", KEPT_VERDICTS  # msg/JumpVerdict
 JOINT_STATES_TOPIC, JOINT_STATES_QOS = "/joint_states", SENSOR_STATE  # sensor_msgs/JointState
 CLOCK_TOPIC, CLOCK_QOS = "/clock", SENSOR_STATE  # rosgraph_msgs/Clock
@@ -41,8 +43,8 @@ NODE_PARAMETERS: dict[str, dict[str, type]] = {
     "design_node": {name: float for name in ("k_loa", "k_act", "n", "rho_fra", "e", "k_saf",
                                               "lacc_ratio", "g", "k_foot", "zeta_foot")},
     "sim_node": {"force_scale": float, "timestep": float, "flight_timestep": float,
-                 "landing_mode": str, "publish_rate": float, "clock_rate": float,
-                 "joint_state_rate": float, "real_time_factor": float, "damping_ratio": float,
+                 "landing_mode": str, "sample_rate": float, "publish_rate": float,
+                 "clock_rate": float, "joint_state_rate": float, "real_time_factor": float, "damping_ratio": float,
                  "max_sim_time": float, "auto_simulate": bool},
     "monitor_node": {"h_max_tolerance": float, "jump_rate_tolerance": float,
                      "v_liftoff_tolerance": float, "e_los_tolerance": float,

@@ -6,7 +6,7 @@ uint8 LANDING_LOCKED = 3     # land with the stroke locked: the whole robot stri
 
 float64 force_scale          # actuator delivers force_scale * F [-]; 0 = node parameter
 float64 timestep             # MuJoCo timestep (Euler) on the ground and at impacts [s]; 0 = the node's policy (from the robot's time scales)
-float64 flight_timestep      # MuJoCo timestep (RK4) in free flight [s]; 0 = the node's policy (sqrt(l/g)/100, at most the publish period)
+float64 flight_timestep      # MuJoCo timestep (RK4) in free flight [s]; 0 = the node's policy (sqrt(l/g)/100, at most the sample period)
 uint8 landing_mode           # LANDING_*
 float64 contact_stiffness    # ground contact stiffness used [N/m] (result only: the leg's axial stiffness E*A/l, in series with a foot's)
 float64 stop_stiffness       # end-stop stiffness used [N/m] (result only: = leg axial stiffness E*A/l)

@@ -91,17 +91,18 @@ class StackClient(DesignClient):
                                    and self._verdict_sub.get_publisher_count() > 0),  # matched
                           timeout_sec, self.context)
 
-    def simulate(self, design: DesignMsg, settings: SimSettings,
-                 timeout_sec: float = 600.0) -> Optional[SimulateJump.Result]:
-        """Send a SimulateJump goal and wait for its result; None when it was refused, timed
-        out, or the run is gone: the monitor reported it missing (its sim node stopped
-        sending news of it), or the action server left the graph for SERVER_GONE_AFTER.
-        last_failure then says which."""
+    def simulate(self, design: DesignMsg, settings: SimSettings, timeout_sec: float = 600.0,
+                 include_trajectory: bool = False) -> Optional[SimulateJump.Result]:
+        """Send a SimulateJump goal and wait for its result (with every state sample of the
+        run in its trajectory if include_trajectory); None when it was refused, timed out, or
+        the run is gone: the monitor reported it missing (its sim node stopped sending news
+        of it), or the action server left the graph for SERVER_GONE_AFTER. last_failure then
+        says which."""
         self.last_failure = ""
         with self._verdict_arrived:  # a verdict on an earlier run of this design is stale now
             self._verdicts.pop(design.design_id, None)
-        goal_future = self._action.send_goal_async(SimulateJump.Goal(design=design,
-                                                                     settings=settings))
+        goal_future = self._action.send_goal_async(SimulateJump.Goal(
+            design=design, settings=settings, include_trajectory=include_trajectory))
         if not self.wait(goal_future, 10.0):
             self.last_failure = "no sim node accepted the goal within 10 s"
             return None

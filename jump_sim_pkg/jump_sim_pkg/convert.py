@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import array
 import math
 import operator
 
+from builtin_interfaces.msg import Time
 from jump_msgs_defs.msg import Design as DesignMsg
-from jump_msgs_defs.msg import JumpResult, JumpState, JumpVerdict, SimSettings
+from jump_msgs_defs.msg import JumpResult, JumpState, JumpTrajectory, JumpVerdict, SimSettings
 
 from jump_sim_pkg.outcome import JumpOutcome, Sample
 from jump_sim_pkg.report import LANDING_LABELS, MEASURED_KEYS, sim_report
@@ -43,6 +45,41 @@ def robot_from_design(design: DesignMsg):
 STATE_FIELDS = ("body_height", "body_velocity", "leg_height", "leg_velocity", "stroke",
                 "com_height", "com_velocity", "ground_force", "leg_force", "actuator_force")
 state_values = operator.attrgetter(*STATE_FIELDS)  # a Sample's STATE_FIELDS as a tuple
+
+
+NANOSECONDS = 1_000_000_000  # [ns/s]
+
+
+def split_stamp(seconds: float) -> tuple[int, int]:
+    """builtin_interfaces/Time fields (sec, nanosec) of a time in seconds, rounded to 1 ns."""
+    return divmod(round(seconds * NANOSECONDS), NANOSECONDS)
+
+
+def stamp(seconds: float) -> Time:
+    """The builtin Time of a time in seconds (the sim clock's), rounded to 1 ns."""
+    sec, nanosec = split_stamp(seconds)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+_row_values = operator.attrgetter("time", "phase", *STATE_FIELDS)
+
+
+def trajectory_row(sample: Sample) -> tuple:
+    """A sample as one row of a JumpTrajectory: time, phase, then STATE_FIELDS."""
+    return _row_values(sample)
+
+
+def trajectory_msg(rows: list[tuple], design_id: str, start: Time, end: Time,
+                   sample_period: float) -> JumpTrajectory:
+    """A run's JumpTrajectory from its trajectory_row()s, in time order; stamped at `end`."""
+    msg = JumpTrajectory(design_id=design_id, start=start, sample_period=sample_period)
+    msg.header.stamp = end
+    columns = list(zip(*rows)) if rows else [()] * (2 + len(STATE_FIELDS))
+    msg.time = array.array("d", columns[0])
+    msg.phase = array.array("B", columns[1])
+    for field, column in zip(STATE_FIELDS, columns[2:]):
+        setattr(msg, field, array.array("d", column))
+    return msg
 
 
 def state_msg(sample: Sample, design_id: str, stamp, msg: JumpState | None = None) -> JumpState:

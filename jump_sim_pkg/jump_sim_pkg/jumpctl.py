@@ -4,7 +4,7 @@
                  [--sizing paper|strict] [--solve-foot] [--json] [--service]
   jumpctl export --jump-rate J --leg-length L [--mass-rate M] [--urdf FILE] [--mjcf FILE]
   jumpctl jump   --jump-rate J --leg-length L [--mass-rate M] [--force-scale S] [--strict]
-                 [--record BAG] [--json]
+                 [--record BAG] [--trajectory FILE.csv] [--json]
   jumpctl sweep  --jump-rate V --leg-length V [--mass-rate V] [--workers N] [--out FILE.csv]
   jumpctl sweep  --figure 5|8 [--out DIR]
   jumpctl up     [--auto] [--param NODE:NAME=VALUE] [--params-file FILE.yaml]
@@ -222,6 +222,19 @@ def jump_table(report: dict) -> str:
     return text
 
 
+def write_trajectory(trajectory, path: str) -> None:
+    """A JumpTrajectory as CSV: a column per array (time, phase, then JumpState's fields,
+    SI units), a row per state sample."""
+    import csv
+    columns = [name for name, kind in trajectory.get_fields_and_field_types().items()
+               if kind.startswith("sequence")]
+    with open(path, "w", newline="") as out:
+        writer = csv.writer(out)
+        writer.writerow(columns)
+        writer.writerows(zip(*(getattr(trajectory, name) for name in columns)))
+    print(f"wrote {len(trajectory.time)} state samples to {path}", file=sys.stderr)
+
+
 def run_jump_call(client, args) -> tuple[int, dict]:
     """Design, simulate and judge one jump through a ready stack; (exit status, report)."""
     response = call_design(client, design_request(args))
@@ -229,12 +242,16 @@ def run_jump_call(client, args) -> tuple[int, dict]:
     landing = (SimSettings.LANDING_DEFAULT if args.landing is None
                else int(LANDING_NAMES[args.landing]))
     settings = SimSettings(force_scale=args.force_scale or 0.0, landing_mode=landing)
-    action_result = client.simulate(response.design, settings)
+    trajectory_file = getattr(args, "trajectory", None)
+    action_result = client.simulate(response.design, settings,
+                                    include_trajectory=bool(trajectory_file))
     if action_result is None:
         raise RuntimeError(f"no jump result: {client.last_failure}")
     result = action_result.result
     if result.status == JumpResult.STATUS_REJECTED:
         raise Refused(result.message)
+    if trajectory_file:
+        write_trajectory(action_result.trajectory, trajectory_file)
     verdict = client.verdict(response.design.design_id, timeout_sec=10.0)
     report = jump_report(design_convert.design_msg_to_dict(response.design), result, verdict)
     held = verdict is not None and verdict.passed
@@ -269,6 +286,7 @@ def cmd_jump(args) -> int:
                                              and args.force_scale > 0.0):
         raise Refused(f"--force-scale: must be a finite number > 0, got {args.force_scale!r}")
     _check_out_file(args.render, ".png", "--render")
+    _check_out_file(args.trajectory, ".csv", "--trajectory")
     if args.record:
         from jump_sim_pkg.record import bag_folder
         try:
@@ -523,6 +541,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--landing", choices=LANDING_MODES, default=None,
                    help="landing model (default: the sim node's parameter, brake)")
     p.add_argument("--render", metavar="FILE.png", help="also write a filmstrip and a plot")
+    p.add_argument("--trajectory", metavar="FILE.csv",
+                   help="write every state sample of the run (the sim node's sample_rate, "
+                        "1 kHz of sim time by default) as CSV, SI units")
     p.add_argument("--strict", action="store_true",
                    help="exit 0 only when the prediction held and the leg holds too")
     p.add_argument("--record", metavar="BAG[.mcap]",

@@ -24,7 +24,7 @@ from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
 from jump_design_pkg import wire
-from jump_msgs_defs.msg import Design, JumpResult, JumpState, JumpVerdict
+from jump_msgs_defs.msg import Design, JumpResult, JumpState, JumpTrajectory, JumpVerdict
 
 # Every topic of the stack a recording keeps: (topic, message type, QoS of its publishers).
 TOPICS = (
@@ -32,6 +32,7 @@ TOPICS = (
     (wire.STATE_TOPIC, JumpState, wire.STATE_QOS),
     (wire.PHASE_TOPIC, JumpState, wire.PHASE_QOS),
     (wire.RESULT_TOPIC, JumpResult, wire.RESULT_QOS),
+    (wire.TRAJECTORY_TOPIC, JumpTrajectory, wire.TRAJECTORY_QOS),
     (wire.VERDICT_TOPIC, JumpVerdict, wire.VERDICT_QOS),
     (wire.JOINT_STATES_TOPIC, JointState, wire.JOINT_STATES_QOS),
     (wire.CLOCK_TOPIC, Clock, wire.CLOCK_QOS),

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import math
 import queue
@@ -11,7 +10,6 @@ from typing import Callable, Optional
 
 import mujoco
 import rclpy
-from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.executors import SingleThreadedExecutor
@@ -27,15 +25,14 @@ from jump_design_pkg.wire import (ACTION_QOS, CLOCK_QOS, CLOCK_TOPIC, DESIGN_QOS
                                   JOINT_STATES_QOS, JOINT_STATES_TOPIC, MARKERS_QOS,
                                   MARKERS_TOPIC, PHASE_QOS, PHASE_TOPIC, RESULT_QOS,
                                   RESULT_TOPIC, ROBOT_DESCRIPTION_QOS, ROBOT_DESCRIPTION_TOPIC,
-                                  SIMULATE_ACTION, STATE_QOS, STATE_TOPIC, SWEEP_ID_PREFIX)
+                                  SIMULATE_ACTION, STATE_QOS, STATE_TOPIC, SWEEP_ID_PREFIX,
+                                  TRAJECTORY_QOS, TRAJECTORY_TOPIC)
 from jump_design_pkg.runtime import run_node
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import Design as DesignMsg
-from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
+from jump_msgs_defs.msg import JumpResult, JumpState, JumpTrajectory, SimSettings
 
 from jump_sim_pkg import convert, export
-from jump_sim_pkg.cdr import (ClockEncoder, JointStateEncoder, JumpStateEncoder,
-                            split_stamp)
 from jump_sim_pkg.jump import Landing, Sample, SimConfig, Status, run_jump
 from jump_sim_pkg.markers import RobotMarkers
 from jump_sim_pkg.outcome import MIN_REAL_TIME_FACTOR
@@ -51,15 +48,9 @@ RESULT_KEPT_FOR = 5.0  # [s]
 # Open goals (accepted, not yet answered) beyond which a new goal is refused (the client says
 # so), rather than queued without bound: at about 40 ms a run, some 20 s of work.
 MAX_QUEUED_RUNS = 500  # [goals]
-# State samples held and published together when a run is not paced (real_time_factor 0),
-# see _StatePublisher: 16 ms of sim time at 1 kHz, under 1 ms of wall time. Paced, each
-# sample goes out at once.
-STATE_BATCH = 16  # [samples]
-
-
-def _stamp(seconds: float) -> Time:
-    sec, nanosec = split_stamp(seconds)
-    return Time(sec=sec, nanosec=nanosec)
+# Live messages an unpaced run holds and publishes together (_LiveStreams): at the default
+# 100 Hz, some 50 ms of sim time, about 1 ms of wall time.
+LIVE_BATCH = 16  # [messages]
 
 
 def _next_on_grid(now: float, period: float) -> float:
@@ -67,127 +58,110 @@ def _next_on_grid(now: float, period: float) -> float:
     return (math.floor(now / period) + 1.0) * period if period > 0.0 else now
 
 
+def _period(rate: float) -> float:
+    """[s] of a rate [Hz]; 0 for a rate of 0 (every sample)."""
+    return 1.0 / rate if rate > 0.0 else 0.0
+
+
 def _float_param(description: str, low: float, high: float) -> ParameterDescriptor:
     return ParameterDescriptor(description=description, floating_point_range=[
         FloatingPointRange(from_value=low, to_value=high)])
 
 
-class _StatePublisher:
-    """Publishes a run's state samples: JointState, JumpState, and /clock at its own rate.
-
-    The messages go out serialized (jump_sim_pkg.cdr), straight to the publishers' rcl handles:
-    rclpy's Publisher.publish(bytes) is a type check and a handle guard around publish_raw,
-    1.2 of its 1.8 us here, so the handles are held once for the whole run (`with`) instead
-    of once a message. About 1.1 us a message (encoding 0.4-0.5, publish_raw 0.6) against
-    5-6 us for filling and publishing a message object.
-    (Publishing from a thread of its own, to overlap MuJoCo's steps, which release the GIL,
-    was tried: handing each sample across made a 1 m run slower, about 95 ms against 52 ms.)
-
-    A stream nobody subscribes to is not encoded or published: each publisher's matched
-    subscriptions are counted every READER_CHECK_SAMPLES samples. A message delivered to a
-    reader in another process costs rmw_fastrtps about 3 us (shared memory) to 4 us (UDP)
-    more than one that goes nowhere (bench/), and twice that between MuJoCo's steps, whose
-    work pushes the middleware's out of the CPU caches. So the encoded messages are held and
-    published `batch` samples at a time, topic by topic (a 1 m run with both streams read:
-    62 ms one by one, 43 ms in 16s), and at every flush(): before each phase event, and at
-    the end of the run. Each topic's messages keep their order.
-    Tried besides, in one process with both streams read: batches of 64 or of a whole phase
-    (1.52-1.55 of the bare loop against 1.60-1.63 with 16), rmw_fastrtps's ASYNCHRONOUS
-    publication mode (1.45-1.60, noisy; it is process-wide), and a thread that publishes
-    through rcl with the GIL released (ctypes): slower than publishing in line.
-    """
+class _Grid:
+    """Which samples of a run go out on one stream: the first at or after each multiple of
+    its period of sim time (every sample with period 0), and only while the stream has a
+    reader, counted every READER_CHECK_SAMPLES samples so that a viewer that subscribes
+    mid-run is served from then on."""
 
     READER_CHECK_SAMPLES = 50  # [samples]: a reader matched mid-run waits at most this long
 
-    def __init__(self, joint_pub, state_pub, clock_pub, design_id: str, offset: float,
-                 clock_period: float, joint_period: float, batch: int) -> None:
-        self._publishers = (joint_pub, state_pub, clock_pub)
-        self._handles = [pub.handle for pub in self._publishers]
-        self._read = (True, True, True)  # which streams have readers: counted at once
-        self._until_check = 0  # samples until the next count
-        self._guard = contextlib.ExitStack()
-        self._held: tuple[list[bytes], list[bytes], list[bytes]] = ([], [], [])
-        self._batch = batch  # [samples] held before they are published; 1 = at once
-        self._samples_held = 0
-        self._encode_state = JumpStateEncoder(design_id, convert.STATE_FIELDS).encode
-        self._encode_joint = JointStateEncoder(JOINT_NAMES).encode
-        self._encode_clock = ClockEncoder().encode
-        self._offset = offset  # [s] sim time of the run's start on /clock
-        self._clock_period = clock_period  # [s] of sim time; 0 = with every sample
-        self._next_clock = 0.0  # [s] sim time of the next /clock
-        self._joint_period = joint_period  # [s] of sim time; 0 = with every sample
-        self._next_joint = 0.0  # [s] sim time of the next JointState
+    def __init__(self, publisher, period: float) -> None:
+        self._pub = publisher
+        self._period = period  # [s] of sim time
+        self._next = 0.0  # [s] sim time of the next message
+        self._until_check = 0  # samples until the readers are counted again
+        self._read = True
 
-    def __enter__(self) -> "_StatePublisher":
-        for handle in self._handles:  # not destroyed while in use (rclpy defers it)
-            self._guard.enter_context(handle)
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.flush()
-        self._guard.close()
-
-    def publish(self, sample: Sample) -> None:
-        """The run's on_sample."""
+    def due(self, time: float) -> bool:
+        """Whether the sample at sim time `time` [s] goes out on this stream."""
         self._until_check -= 1
         if self._until_check <= 0:
             self._until_check = self.READER_CHECK_SAMPLES
-            self._read = tuple(pub.get_subscription_count() > 0 for pub in self._publishers)
-        joint_read, state_read, clock_read = self._read
-        joints, states, clocks = self._held
-        sec, nanosec = split_stamp(self._offset + sample.time)
-        if sample.time >= self._next_clock:  # on a grid of clock periods in sim time
-            self._next_clock = _next_on_grid(sample.time, self._clock_period)
-            if clock_read:
-                clocks.append(self._encode_clock(sec, nanosec))
-        if sample.time >= self._next_joint:  # on a grid of its own periods, too
-            self._next_joint = _next_on_grid(sample.time, self._joint_period)
-            if joint_read:
-                joints.append(self._encode_joint(
-                    sec, nanosec, (sample.leg_height, sample.stroke),
-                    (sample.leg_velocity, sample.stroke_velocity),
-                    (sample.ground_force, sample.actuator_force)))
-        if state_read:
-            states.append(self._encode_state(sec, nanosec, sample.phase,
-                                             convert.state_values(sample)))
-        self._samples_held += 1
-        if self._samples_held >= self._batch:
+            self._read = self._pub.get_subscription_count() > 0
+        if time < self._next:
+            return False
+        self._next = _next_on_grid(time, self._period)
+        return self._read
+
+
+class _LiveStreams:
+    """A run's live streams: JumpState and JointState on the publish_rate grid of sim time
+    (JointState on its own grid if joint_state_rate is set), /clock on clock_rate's, the
+    robot's markers on JointState's; message objects filled in place and published through
+    rclpy.
+
+    An unpaced run holds the due samples and publishes `batch` messages at a time, topic by
+    topic, and at every flush(): before each phase event and at the run's end. A message
+    published between MuJoCo's steps, whose work pushes the middleware's out of the CPU
+    caches, cost 28 us to a reader in another process, against 8 us a message in a batch
+    of 16 (bench/bench_sim.py measures the run). A paced run publishes each sample at once."""
+
+    def __init__(self, node: "SimNode", robot, design_id: str, offset: float,
+                 batch: int) -> None:
+        rate = node.get_parameter("publish_rate").value
+        joint_rate = node.get_parameter("joint_state_rate").value
+        joint_period = _period(joint_rate if joint_rate > 0.0 else rate)
+        self._offset = offset  # [s] sim time of the run's start on /clock
+        self._batch = batch  # [messages] held before they are published; 1 = at once
+        self._state_msg = JumpState(design_id=design_id)
+        self._joint_msg = JointState(name=list(JOINT_NAMES))
+        self._clock_msg = Clock()
+        self._markers = RobotMarkers(robot)
+        self._pubs = (node._clock_pub, node._state_pub, node._joint_pub, node._markers_pub)
+        self._grids = [_Grid(node._clock_pub, _period(node.get_parameter("clock_rate").value))]
+        if rate > 0.0:
+            self._grids += [_Grid(node._state_pub, _period(rate)),
+                            _Grid(node._joint_pub, joint_period),
+                            _Grid(node._markers_pub, joint_period)]
+        self._held: list[list[Sample]] = [[] for _ in self._grids]  # each stream's, in order
+        self._messages_held = 0
+        self._fill = (self._clock, self._state, self._joint, self._markers_of)
+
+    def publish(self, sample: Sample) -> None:
+        """The run's on_sample."""
+        for grid, held in zip(self._grids, self._held):
+            if grid.due(sample.time):
+                held.append(sample)
+                self._messages_held += 1
+        if self._messages_held >= self._batch:
             self.flush()
 
     def flush(self) -> None:
-        """Publish every message held, topic by topic, in order."""
-        for handle, held in zip(self._handles, self._held):
-            publish_raw = handle.publish_raw
-            for data in held:
-                publish_raw(data)
+        """Publish every message held, topic by topic, each topic's in order."""
+        for pub, fill, held in zip(self._pubs, self._fill, self._held):
+            for sample in held:
+                pub.publish(fill(sample, convert.stamp(self._offset + sample.time)))
             held.clear()
-        self._samples_held = 0
+        self._messages_held = 0
 
+    def _clock(self, _sample: Sample, stamp) -> Clock:
+        self._clock_msg.clock = stamp
+        return self._clock_msg
 
-class _MarkerPublisher:
-    """The robot's MarkerArray (jump_sim_pkg.markers) on the JointState grid, while somebody
-    subscribes (counted as _StatePublisher counts its readers). Published as a message object,
-    not encoded by hand: at most one a state sample, and only while a viewer reads them."""
+    def _state(self, sample: Sample, stamp) -> JumpState:
+        return convert.state_msg(sample, self._state_msg.design_id, stamp, self._state_msg)
 
-    def __init__(self, publisher, robot, offset: float, period: float) -> None:
-        self._pub = publisher
-        self._markers = RobotMarkers(robot)
-        self._offset = offset  # [s] sim time of the run's start
-        self._period = period  # [s] of sim time; 0 = with every sample
-        self._next = 0.0  # [s] sim time of the next array
-        self._until_check = 0  # samples until the readers are counted again
-        self._read = False
+    def _joint(self, sample: Sample, stamp) -> JointState:
+        msg = self._joint_msg
+        msg.header.stamp = stamp
+        msg.position = [sample.leg_height, sample.stroke]
+        msg.velocity = [sample.leg_velocity, sample.stroke_velocity]
+        msg.effort = [sample.ground_force, sample.actuator_force]
+        return msg
 
-    def publish(self, sample: Sample) -> None:
-        self._until_check -= 1
-        if self._until_check <= 0:
-            self._until_check = _StatePublisher.READER_CHECK_SAMPLES
-            self._read = self._pub.get_subscription_count() > 0
-        if sample.time >= self._next:
-            self._next = _next_on_grid(sample.time, self._period)
-            if self._read:
-                self._pub.publish(self._markers.update(sample,
-                                                       _stamp(self._offset + sample.time)))
+    def _markers_of(self, sample: Sample, stamp) -> MarkerArray:
+        return self._markers.update(sample, stamp)
 
 
 @dataclasses.dataclass
@@ -199,7 +173,7 @@ class _Run:
     settings: SimSettings
     feedback: Optional[Callable[[JumpState], None]] = None
     should_stop: Optional[Callable[[], bool]] = None
-    done: Optional[Future] = None  # gets the JumpResult
+    done: Optional[Future] = None  # gets (JumpResult, JumpTrajectory)
 
 
 class SimNode(Node):
@@ -223,16 +197,18 @@ class SimNode(Node):
         self.declare_parameter("landing_mode", "brake", ParameterDescriptor(
             description="landing model: brake (stroke as shock absorber, braked at up to F), "
                         "locked (stroke locked, the whole robot strikes), none (stop at the apex)"))
-        self.declare_parameter("publish_rate", 1000.0, _float_param(
-            "JumpState and JointState rate in sim time [Hz]; 0 = phase changes only", 0.0, 1e6))
+        self.declare_parameter("sample_rate", 1000.0, _float_param(
+            f"state samples a run takes in sim time [Hz], every one of them in its message on "
+            f"{TRAJECTORY_TOPIC}; 0 = none (no trajectory, no live streams)", 0.0, 1e6))
+        self.declare_parameter("publish_rate", 100.0, _float_param(
+            f"live {STATE_TOPIC} and {JOINT_STATES_TOPIC} rate in sim time [Hz], at most "
+            f"sample_rate; 0 = none (phase events only)", 0.0, 1e6))
         self.declare_parameter("clock_rate", 100.0, _float_param(
-            "/clock rate in sim time [Hz], at most publish_rate; 0 = with every state sample. "
-            "Each message published costs about 10 us of the run (see bench/)", 0.0, 1e6))
+            f"{CLOCK_TOPIC} rate in sim time [Hz], at most sample_rate; 0 = with every state "
+            f"sample", 0.0, 1e6))
         self.declare_parameter("joint_state_rate", 0.0, _float_param(
-            "/joint_states rate in sim time [Hz], at most publish_rate; 0 = with every state "
-            "sample. RViz and robot_state_publisher (whose TF follows it) need far less than "
-            "1 kHz, and each message delivered costs about 3 us of the run (see bench/)",
-            0.0, 1e6))
+            f"{JOINT_STATES_TOPIC} (and {MARKERS_TOPIC}) rate in sim time [Hz], at most "
+            f"sample_rate; 0 = publish_rate", 0.0, 1e6))
         self.declare_parameter("real_time_factor", 0.0, _float_param(
             f"0 = as fast as possible, 1 = wall-clock real time, at least "
             f"{MIN_REAL_TIME_FACTOR:g} [-]", 0.0, 1e3))
@@ -260,6 +236,8 @@ class SimNode(Node):
         self._description_pub = self.create_publisher(String, ROBOT_DESCRIPTION_TOPIC,
                                                       ROBOT_DESCRIPTION_QOS)
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RESULT_QOS)
+        self._trajectory_pub = self.create_publisher(JumpTrajectory, TRAJECTORY_TOPIC,
+                                                     TRAJECTORY_QOS)
         self._sim_clock = 0.0  # [s] sim time of all finished runs, so /clock never goes back
 
         self._runs: "queue.Queue[Optional[_Run]]" = queue.Queue()
@@ -274,7 +252,8 @@ class SimNode(Node):
                                     result_timeout=RESULT_KEPT_FOR, **ACTION_QOS)
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, DESIGN_QOS)
         self.get_logger().info(f"serving {SIMULATE_ACTION}; publishing {STATE_TOPIC}, {PHASE_TOPIC}, "
-                               f"{RESULT_TOPIC}, /joint_states, /clock, {MARKERS_TOPIC}, "
+                               f"{RESULT_TOPIC}, {TRAJECTORY_TOPIC}, /joint_states, /clock, "
+                               f"{MARKERS_TOPIC}, "
                                f"{ROBOT_DESCRIPTION_TOPIC}")
 
     def _check_parameters(self, params) -> SetParametersResult:
@@ -308,13 +287,13 @@ class SimNode(Node):
             landing = Landing(settings.landing_mode)
         else:
             raise ValueError(f"settings.landing_mode: unknown value {settings.landing_mode}")
-        rate = self.get_parameter("publish_rate").value
+        rate = self.get_parameter("sample_rate").value
         return SimConfig(force_scale=pick(settings.force_scale, "force_scale"),
                          timestep=pick(settings.timestep, "timestep"),
                          flight_timestep=pick(settings.flight_timestep, "flight_timestep"),
                          landing=landing,
                          max_sim_time=pick(settings.max_sim_time, "max_sim_time"),
-                         sample_period=1.0 / rate if rate > 0.0 else 0.0,
+                         sample_period=_period(rate),
                          real_time_factor=self.get_parameter("real_time_factor").value,
                          damping_ratio=self.get_parameter("damping_ratio").value)
 
@@ -322,8 +301,10 @@ class SimNode(Node):
 
     def simulate(self, design: DesignMsg, settings: SimSettings,
                  feedback: Optional[Callable[[JumpState], None]] = None,
-                 should_stop: Optional[Callable[[], bool]] = None) -> JumpResult:
-        """Run one jump and publish its result; every fault becomes a result with a status.
+                 should_stop: Optional[Callable[[], bool]] = None,
+                 ) -> tuple[JumpResult, JumpTrajectory]:
+        """Run one jump and publish its trajectory and result; every fault becomes a result
+        with a status (and a trajectory of the samples taken, none if it never ran).
 
         Runs on the worker thread (or, in a script of yours, any one thread at a time)."""
         try:
@@ -333,31 +314,26 @@ class SimNode(Node):
         except ValueError as error:
             result = JumpResult(design_id=design.design_id, status=Status.REJECTED,
                                 message=str(error), design=design)
-            result.header.stamp = _stamp(self._sim_clock)  # nothing ran: the sim clock now
+            now = convert.stamp(self._sim_clock)  # nothing ran: the sim clock now
+            result.header.stamp = now
             self._result_pub.publish(result)
             self.get_logger().warning(f"design {design.design_id}: refused: {error}")
-            return result
+            return result, convert.trajectory_msg([], design.design_id, now, now, 0.0)
         offset = self._sim_clock
         design_id = design.design_id
-        clock_rate = self.get_parameter("clock_rate").value
-        joint_rate = self.get_parameter("joint_state_rate").value
-        streams = _StatePublisher(self._joint_pub, self._state_pub, self._clock_pub,
-                                  design_id, offset,
-                                  1.0 / clock_rate if clock_rate > 0.0 else 0.0,
-                                  1.0 / joint_rate if joint_rate > 0.0 else 0.0,
-                                  STATE_BATCH if config.real_time_factor == 0.0 else 1)
-        markers = _MarkerPublisher(self._markers_pub, robot, offset,
-                                   1.0 / joint_rate if joint_rate > 0.0 else 0.0)
+        streams = _LiveStreams(self, robot, design_id, offset,
+                               LIVE_BATCH if config.real_time_factor == 0.0 else 1)
+        rows: list[tuple] = []  # every sample, for the run's JumpTrajectory
         # the robot of this run, for RViz, robot_state_publisher and a recording
         self._description_pub.publish(String(data=export.urdf(robot)))
 
         def on_sample(sample: Sample) -> None:
+            rows.append(convert.trajectory_row(sample))
             streams.publish(sample)
-            markers.publish(sample)
 
         def on_phase(sample: Sample) -> None:
             streams.flush()  # the samples before a phase event go out before it
-            state = convert.state_msg(sample, design_id, _stamp(offset + sample.time))
+            state = convert.state_msg(sample, design_id, convert.stamp(offset + sample.time))
             self._phase_pub.publish(state)
             if feedback is not None:
                 feedback(state)
@@ -366,18 +342,21 @@ class SimNode(Node):
             return (should_stop is not None and should_stop()) or not rclpy.ok(
                 context=self.context)
 
-        with streams:
-            outcome = run_jump(robot, config, on_sample, on_phase, stop)
+        outcome = run_jump(robot, config, on_sample, on_phase, stop)
+        streams.flush()
         self._sim_clock = offset + outcome.sim_time
+        end = convert.stamp(self._sim_clock)  # the run's end, on the sim clock
+        trajectory = convert.trajectory_msg(rows, design_id, convert.stamp(offset), end,
+                                            config.sample_period)
+        self._trajectory_pub.publish(trajectory)  # before the result that a client awaits
         result = convert.result_msg(outcome, design)
-        # on the sim clock, as the run's streams: at the end of what it reports
-        result.header.stamp = _stamp(self._sim_clock)
+        result.header.stamp = end  # as the run's streams: at the end of what it reports
         self._result_pub.publish(result)
         self.get_logger().info(
             f"design {design_id}: {outcome.status.name} h_max = {outcome.h_max:.6g} m "
             f"(predicted {design.predicted_h_max:.6g} m), {outcome.steps} steps of "
             f"{outcome.timestep:.3g} s in {outcome.wall_time:.3f} s wall; {outcome.message}")
-        return result
+        return result, trajectory
 
     def _on_goal(self, _goal) -> GoalResponse:
         # counted from acceptance to the end of _execute (both on the one executor thread), so
@@ -396,7 +375,7 @@ class SimNode(Node):
         self._runs.put(_Run(goal_handle.request.design, goal_handle.request.settings, feedback,
                             lambda: goal_handle.is_cancel_requested, done))
         try:
-            result = await done
+            result, trajectory = await done
         finally:
             self._goals_open -= 1
         if result.status == Status.CANCELLED and goal_handle.is_cancel_requested:
@@ -405,8 +384,11 @@ class SimNode(Node):
             goal_handle.succeed()
         else:
             goal_handle.abort()
-        return SimulateJump.Result(success=result.status == Status.OK, message=result.message,
-                                   result=result)
+        answer = SimulateJump.Result(success=result.status == Status.OK,
+                                     message=result.message, result=result)
+        if goal_handle.request.include_trajectory:
+            answer.trajectory = trajectory
+        return answer
 
     def _on_design(self, design: DesignMsg) -> None:
         if design.design_id.startswith(SWEEP_ID_PREFIX):
@@ -422,7 +404,8 @@ class SimNode(Node):
                 return
             error = None
             try:
-                result = self.simulate(run.design, run.settings, run.feedback, run.should_stop)
+                result = self.simulate(run.design, run.settings, run.feedback,
+                                       run.should_stop)
             except Exception as bug:  # not a fault of the run (those are results): goal aborts
                 self.get_logger().error(f"design {run.design.design_id}: run failed: {bug!r}")
                 error = bug
