@@ -18,7 +18,8 @@ def pytest_runtest_makereport(item, call):
 
 @pytest.fixture
 def start_stack(request):
-    """start_stack(nodes, params) starts nodes (each its own process); all stop at teardown.
+    """start_stack(nodes, params, namespace) starts nodes (each its own process); all stop at
+    teardown.
 
     When the test failed, the nodes' own logs are printed at teardown (pytest shows them
     under "Captured stdout teardown"): what the nodes said is often the cause.
@@ -26,10 +27,10 @@ def start_stack(request):
     stacks = []
     logs = []
 
-    def start(nodes=("design_node", "sim_node", "monitor_node"), params=None):
+    def start(nodes=("design_node", "sim_node", "monitor_node"), params=None, namespace=""):
         log = tempfile.TemporaryFile()
         logs.append(log)
-        stack = Stack(nodes=nodes, params=params, log_file=log).start()
+        stack = Stack(nodes=nodes, params=params, log_file=log, namespace=namespace).start()
         stacks.append(stack)
         return stack
 

@@ -34,7 +34,8 @@ def test_a_recorded_jump_reads_back_with_an_independent_reader(start_stack, stac
     schemas = {channel.topic: summary.schemas[channel.schema_id]
                for channel in summary.channels.values()}
     assert {topic: (s.name, s.encoding) for topic, s in schemas.items()} == {
-        topic: (type_name(msg_type), "ros2msg") for topic, msg_type, _ in TOPICS}
+        "/" + topic.lstrip("/"): (type_name(msg_type), "ros2msg")  # in the root namespace
+        for topic, msg_type, _ in TOPICS}
     messages: dict[str, list] = {}
     for message in read_ros2_messages(str(bag / "jump.mcap")):
         messages.setdefault(message.channel.topic, []).append(message)

@@ -51,15 +51,32 @@ def wait_for(future: Future, timeout_sec: float) -> bool:
     return done.wait(timeout_sec) or future.done()
 
 
-class RosClient:
-    """A node in its own context; close() destroys everything it made."""
+def full_namespace(namespace: str) -> str:
+    """A namespace as ROS writes it, `/a/b` (`a/b`, `/a/b/` and `` for the root are taken
+    too); ValueError says why a name is none."""
+    from rclpy.exceptions import InvalidNamespaceException
+    from rclpy.validate_namespace import validate_namespace
+    full = "/" + namespace.strip("/")
+    try:
+        validate_namespace(full)
+    except InvalidNamespaceException as error:
+        why = str(error).splitlines()[0].removeprefix("Invalid namespace: ")
+        raise ValueError(f"namespace {namespace!r}: {why}") from None
+    return full
 
-    def __init__(self, name: str, background: bool = True, handle_signals: bool = True) -> None:
+
+class RosClient:
+    """A node in its own context, in `namespace` (where the stack's relative names resolve);
+    close() destroys everything it made."""
+
+    def __init__(self, name: str, background: bool = True, handle_signals: bool = True,
+                 namespace: str = "") -> None:
+        namespace = full_namespace(namespace)  # before anything is made: nothing to undo
         self.context = Context()
         # handle_signals=False leaves SIGINT and SIGTERM to the caller's own handlers
         rclpy.init(context=self.context, signal_handler_options=(
             SignalHandlerOptions.ALL if handle_signals else SignalHandlerOptions.NO))
-        self.node = Node(name, context=self.context)
+        self.node = Node(name, namespace=namespace, context=self.context)
         self._thread: Optional[threading.Thread] = None
         self._spin_lock = threading.Lock()  # one caller's thread spins the executor at a time
         self._executor = (SingleThreadedExecutor(context=self.context) if background
@@ -94,8 +111,11 @@ class RosClient:
         self.node.destroy_node()
 
     def nodes_seen(self, names) -> list[str]:
-        """Which of the given node names the ROS graph shows now."""
-        return sorted(set(names) & set(self.node.get_node_names()))
+        """Which of the given node names the ROS graph shows now in this client's namespace."""
+        here = self.node.get_namespace()
+        return sorted(set(names) & {name for name, namespace
+                                    in self.node.get_node_names_and_namespaces()
+                                    if namespace == here})
 
     def __enter__(self):
         return self
@@ -112,8 +132,8 @@ class DesignClient(RosClient):
     """
 
     def __init__(self, name: str = "design_client", background: bool = False,
-                 service: str = DESIGN_SERVICE) -> None:
-        super().__init__(name, background)
+                 service: str = DESIGN_SERVICE, namespace: str = "") -> None:
+        super().__init__(name, background, namespace=namespace)
         self._client = self.node.create_client(ComputeDesign, service)
 
     def wait_for_service(self, timeout_sec: float) -> bool:

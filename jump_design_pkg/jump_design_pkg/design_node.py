@@ -38,7 +38,8 @@ class DesignNode(Node):
         self._unpublished: collections.deque[DesignMsg] = collections.deque()
         self._publish_guard = self.create_guard_condition(self._publish_designs)
         self._service = self.create_service(ComputeDesign, DESIGN_SERVICE, self._on_request)
-        self.get_logger().info(f"serving {DESIGN_SERVICE}, publishing {DESIGN_TOPIC}")
+        self.get_logger().info(f"serving {self.resolve_service_name(DESIGN_SERVICE)}, "
+                               f"publishing {self.resolve_topic_name(DESIGN_TOPIC)}")
 
     def _check_parameters(self, params) -> SetParametersResult:
         """Refuse design constants that are not floating point (ranges are checked by rclpy)."""

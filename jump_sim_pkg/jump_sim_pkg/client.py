@@ -57,8 +57,9 @@ SERVER_GONE_AFTER = 3.0  # [s]
 class StackClient(DesignClient):
     """Design service, SimulateJump action and the verdict topic, in one client node."""
 
-    def __init__(self, name: str = "jump_client") -> None:
-        super().__init__(name, background=True)  # verdicts arrive while nobody waits
+    def __init__(self, name: str = "jump_client", namespace: str = "") -> None:
+        # background: verdicts arrive while nobody waits
+        super().__init__(name, background=True, namespace=namespace)
         self._action = _SerialActionClient(self.node, SimulateJump, SIMULATE_ACTION,
                                            **ACTION_QOS)
         self._verdicts: dict[str, JumpVerdict] = {}

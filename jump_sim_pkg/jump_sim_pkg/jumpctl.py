@@ -4,10 +4,10 @@
                  [--sizing paper|strict] [--solve-foot] [--json] [--service]
   jumpctl export --jump-rate J --leg-length L [--mass-rate M] [--urdf FILE] [--mjcf FILE]
   jumpctl jump   --jump-rate J --leg-length L [--mass-rate M] [--force-scale S] [--strict]
-                 [--record BAG] [--trajectory FILE.csv] [--json]
+                 [--record BAG] [--trajectory FILE.csv] [--json] [--namespace NS]
   jumpctl sweep  --jump-rate V --leg-length V [--mass-rate V] [--workers N] [--out FILE.csv]
   jumpctl sweep  --figure 5|8 [--out DIR]
-  jumpctl up     [--auto] [--param NODE:NAME=VALUE] [--params-file FILE.yaml]
+  jumpctl up     [--auto] [--param NODE:NAME=VALUE] [--params-file FILE.yaml] [--namespace NS]
   jumpctl plot   [--out DIR]
 
 `design` and `export` answer from the design library in this process (`design --service`: from
@@ -119,7 +119,8 @@ def stack_for_call(client, nodes: tuple[str, ...], ready, params: Optional[dict]
         yield
         return
     from jump_sim_pkg.stack import Stack
-    with Stack(nodes=nodes, params=params, log_file=subprocess.DEVNULL):
+    with Stack(nodes=nodes, params=params, log_file=subprocess.DEVNULL,
+               namespace=client.node.get_namespace()):
         if not ready(START_WAIT):
             raise RuntimeError(f"started {', '.join(nodes)} but they did not come up within "
                                f"{START_WAIT:g} s")
@@ -136,11 +137,20 @@ def call_design(client, request: ComputeDesign.Request) -> dict:
     return response
 
 
+def _namespace(args) -> str:
+    """The stack's namespace from --namespace, checked; Refused says why a name is none."""
+    from jump_design_pkg.client import full_namespace
+    try:
+        return full_namespace(args.namespace)
+    except ValueError as error:
+        raise Refused(f"--namespace: {error}") from None
+
+
 def cmd_design(args) -> int:
     request = design_request(args)
     if args.service:
         from jump_design_pkg.client import DesignClient
-        with DesignClient("jumpctl_design") as client:
+        with DesignClient("jumpctl_design", namespace=_namespace(args)) as client:
             with stack_for_call(client, ("design_node",), client.wait_for_service):
                 response = call_design(client, request)
         design = design_convert.design_msg_to_dict(response.design)
@@ -293,7 +303,8 @@ def cmd_jump(args) -> int:
             bag_folder(args.record)  # refused before any work
         except ValueError as error:
             raise Refused(str(error)) from None
-    with StackClient("jumpctl_jump") as client:
+    namespace = _namespace(args)
+    with StackClient("jumpctl_jump", namespace=namespace) as client:
         with stack_for_call(client, ("design_node", "sim_node", "monitor_node"),
                             client.stack_ready):
             if args.record:
@@ -487,7 +498,7 @@ def cmd_up(args) -> int:
         params = stack_params(args.param, args.params_file)
     except ValueError as error:
         raise Refused(str(error)) from None
-    return run_foreground(args.auto, params)
+    return run_foreground(args.auto, params, _namespace(args))
 
 
 def cmd_plot(args) -> int:
@@ -521,11 +532,17 @@ def build_parser() -> argparse.ArgumentParser:
                             "landing load within P_buc / k_saf (0: it needs none)")
         p.add_argument("--json", action="store_true", help="one JSON object, SI units")
 
+    def namespace_arg(p) -> None:
+        p.add_argument("--namespace", default="", metavar="NS",
+                       help="the stack's namespace (jumpctl up --namespace NS), where its "
+                            "relative names resolve: NS/jump/simulate, ...; default the root")
+
     p = sub.add_parser("design", help="design a robot (the design library, in this process)")
     design_args(p)
     p.add_argument("--service", action="store_true",
                    help="ask the design node instead (its parameters are the defaults of "
                         "the constants; one is started for the call if none runs)")
+    namespace_arg(p)
     p.set_defaults(func=cmd_design)
 
     p = sub.add_parser("export", help="the designed robot as URDF and MJCF files, SI units")
@@ -549,6 +566,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--record", metavar="BAG[.mcap]",
                    help="record everything the stack publishes for this jump into a new "
                         "rosbag2 bag folder BAG (MCAP storage, BAG/BAG.mcap)")
+    namespace_arg(p)
     p.set_defaults(func=cmd_jump)
 
     p = sub.add_parser(
@@ -589,6 +607,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--params-file", metavar="FILE.yaml",
                    help="ROS 2 parameters YAML (node names or /** with ros__parameters), as "
                         "the launch file's params_file takes; --param items override it")
+    namespace_arg(p)
     p.set_defaults(func=cmd_up)
 
     p = sub.add_parser("plot", help="PNGs of the paper's figures 4, 6, 7 and 8")

@@ -66,8 +66,10 @@ class MonitorNode(Node):
         self._counts = collections.Counter()  # judged, passed, failed, missing
         self._last = (DiagnosticStatus.OK, "no jump judged yet")  # level, what it was
         self.create_timer(DIAGNOSTICS_PERIOD, self._publish_summary, clock=steady)
-        self.get_logger().info(f"checking {RESULT_TOPIC} against {DESIGN_TOPIC}; "
-                               f"verdicts on {VERDICT_TOPIC} and /diagnostics")
+        resolve = self.resolve_topic_name
+        self.get_logger().info(f"checking {resolve(RESULT_TOPIC)} against "
+                               f"{resolve(DESIGN_TOPIC)}; verdicts on {resolve(VERDICT_TOPIC)} "
+                               f"and {DIAGNOSTICS_TOPIC}")
 
     def tolerances(self) -> Tolerances:
         return Tolerances(**{name: self.get_parameter(f"{name}_tolerance").value

@@ -97,7 +97,8 @@ class Recorder:
         self._writer.open()
         store = _typestore()
         self._subscriptions = []
-        for topic, msg_type, qos in TOPICS:
+        for relative, msg_type, qos in TOPICS:
+            topic = node.resolve_topic_name(relative)  # as in the graph: /NS/jump/..., /clock
             connection = self._writer.add_connection(topic, type_name(msg_type), typestore=store,
                                                      serialization_format="cdr")
             live = QoSProfile(history=qos.history, depth=qos.depth,

@@ -251,10 +251,10 @@ class SimNode(Node):
                                     cancel_callback=lambda _: CancelResponse.ACCEPT,
                                     result_timeout=RESULT_KEPT_FOR, **ACTION_QOS)
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, DESIGN_QOS)
-        self.get_logger().info(f"serving {SIMULATE_ACTION}; publishing {STATE_TOPIC}, {PHASE_TOPIC}, "
-                               f"{RESULT_TOPIC}, {TRAJECTORY_TOPIC}, /joint_states, /clock, "
-                               f"{MARKERS_TOPIC}, "
-                               f"{ROBOT_DESCRIPTION_TOPIC}")
+        topics = (STATE_TOPIC, PHASE_TOPIC, RESULT_TOPIC, TRAJECTORY_TOPIC, JOINT_STATES_TOPIC,
+                  CLOCK_TOPIC, MARKERS_TOPIC, ROBOT_DESCRIPTION_TOPIC)
+        self.get_logger().info(f"serving {self.resolve_topic_name(SIMULATE_ACTION)}; publishing "
+                               + ", ".join(map(self.resolve_topic_name, topics)))
 
     def _check_parameters(self, params) -> SetParametersResult:
         for param in params:

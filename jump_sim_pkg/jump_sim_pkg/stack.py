@@ -15,6 +15,7 @@ import sys
 import time
 from typing import Optional
 
+from jump_design_pkg.client import full_namespace
 from jump_design_pkg.runtime import PARENT_PID_ENV
 from jump_design_pkg.wire import COMMON_PARAMETERS, LANDING_MODES, NODE_PARAMETERS
 
@@ -48,18 +49,21 @@ def _node_environment() -> dict[str, str]:
 
 
 class Stack:
-    """Starts nodes as child processes and stops every one of them again."""
+    """Starts nodes as child processes, in `namespace` (the root by default), and stops every
+    one of them again."""
 
     def __init__(self, nodes=tuple(NODES), params: Optional[dict[str, dict]] = None,
-                 log_file=None) -> None:
+                 log_file=None, namespace: str = "") -> None:
         self.nodes = list(nodes)
         self.params = params or {}
         self.log_file = log_file
+        self.namespace = full_namespace(namespace)  # ValueError before anything starts
         self.processes: dict[str, subprocess.Popen] = {}
 
     def start(self) -> "Stack":
         for name in self.nodes:
-            args = [sys.executable, "-m", NODES[name], "--ros-args"]
+            args = [sys.executable, "-m", NODES[name], "--ros-args", "-r",
+                    f"__ns:={self.namespace}"]
             for key, value in self.params.get(name, {}).items():
                 args += ["-p", f"{key}:={_ros_value(value)}"]
             # A session of its own: a terminal's Ctrl-C reaches the launcher alone, which
@@ -214,15 +218,17 @@ def probe_seconds() -> float:
         return DISCOVERY_PROBE
 
 
-def running_stack_nodes(timeout_sec: Optional[float] = None) -> list[str]:
-    """The stack's nodes that this ROS domain already has: by name in the graph, or by the
-    service or action each serves (endpoints can be discovered before node names are)."""
+def running_stack_nodes(timeout_sec: Optional[float] = None, namespace: str = "") -> list[str]:
+    """The stack's nodes that this ROS domain already has in `namespace`: by name in the
+    graph, or by the service or action each serves there (endpoints can be discovered before
+    node names are)."""
     from jump_design_pkg.client import RosClient
     from jump_design_pkg.wire import DESIGN_SERVICE, SIMULATE_ACTION, SWEEP_ACTION
     served_by = {DESIGN_SERVICE: "design_node",
                  f"{SIMULATE_ACTION}/_action/send_goal": "sim_node",
                  f"{SWEEP_ACTION}/_action/send_goal": "sweep_node"}
-    with RosClient("jump_stack_probe", background=False, handle_signals=False) as probe:
+    with RosClient("jump_stack_probe", background=False, handle_signals=False,
+                   namespace=namespace) as probe:
         deadline = time.monotonic() + (probe_seconds() if timeout_sec is None else timeout_sec)
         while True:
             seen = set(probe.nodes_seen(NODES))
@@ -240,7 +246,8 @@ def _wait_until_up(stack: "Stack") -> list[str]:
     """Wait until every node of the stack is in the ROS graph; the names of those whose
     process ended first (a node refuses a parameter out of its range by ending)."""
     from jump_design_pkg.client import RosClient
-    with RosClient("jump_stack_start", background=False, handle_signals=False) as probe:
+    with RosClient("jump_stack_start", background=False, handle_signals=False,
+                   namespace=stack.namespace) as probe:
         deadline = time.monotonic() + START_WAIT
         while time.monotonic() < deadline:
             dead = stack.dead()
@@ -252,9 +259,10 @@ def _wait_until_up(stack: "Stack") -> list[str]:
     return stack.dead()
 
 
-def run_foreground(auto: bool, params: dict[str, dict]) -> int:
-    """Run the stack until Ctrl-C (or SIGTERM) or until a node dies; returns an exit status
-    (2: a stack already runs in this ROS domain, whose every goal two stacks would answer)."""
+def run_foreground(auto: bool, params: dict[str, dict], namespace: str = "") -> int:
+    """Run the stack in `namespace` until Ctrl-C (or SIGTERM) or until a node dies; returns an
+    exit status (2: a stack already runs in this ROS domain and namespace, whose every goal
+    two stacks would answer)."""
     def interrupt(*_) -> None:
         raise KeyboardInterrupt()
 
@@ -264,19 +272,19 @@ def run_foreground(auto: bool, params: dict[str, dict]) -> int:
     signal.signal(signal.SIGINT, interrupt)
     signal.signal(signal.SIGTERM, interrupt)
     try:
-        running = running_stack_nodes()
+        running = running_stack_nodes(namespace=namespace)
     except KeyboardInterrupt:
         return 0
     if running:
         domain = os.environ.get("ROS_DOMAIN_ID", "0")
         print(f"jump stack: refused: {', '.join(running)} already running in ROS domain "
-              f"{domain}; stop that stack, or start this one with another ROS_DOMAIN_ID",
-              file=sys.stderr)
+              f"{domain}, namespace {full_namespace(namespace)}; stop that stack, or start "
+              f"this one in another namespace (--namespace) or ROS_DOMAIN_ID", file=sys.stderr)
         return 2
     if auto:
         params.setdefault("sim_node", {})["auto_simulate"] = True
         params.setdefault("monitor_node", {})["expect_every_design"] = True
-    stack = Stack(params=params)
+    stack = Stack(params=params, namespace=namespace)
     try:
         stack.start()
         failed = _wait_until_up(stack)
@@ -284,7 +292,8 @@ def run_foreground(auto: bool, params: dict[str, dict]) -> int:
             print(f"jump stack: refused: {', '.join(failed)} did not start (a parameter it "
                   f"refused? its message is above); stopping the rest", file=sys.stderr)
             return 2
-        print(f"jump stack up: {', '.join(stack.nodes)}"
+        where = f" in {stack.namespace}" if stack.namespace != "/" else ""
+        print(f"jump stack up{where}: {', '.join(stack.nodes)}"
               f"{' (auto: every design is simulated)' if auto else ''}; Ctrl-C stops it",
               flush=True)
         while True:
@@ -307,12 +316,16 @@ def main(argv=None) -> int:
                         help="a node parameter, e.g. sim_node:force_scale=0.9")
     parser.add_argument("--params-file", metavar="FILE.yaml",
                         help="ROS 2 parameters YAML, as the launch file's params_file")
+    parser.add_argument("--namespace", default="", metavar="NS",
+                        help="start the nodes in this namespace (the stack's names are "
+                             "relative: NS/jump/simulate, ...); default the root")
     args = parser.parse_args(argv)
     try:
         params = stack_params(args.param, args.params_file)
+        full_namespace(args.namespace)
     except ValueError as error:
         parser.error(str(error))
-    return run_foreground(args.auto, params)
+    return run_foreground(args.auto, params, args.namespace)
 
 
 if __name__ == "__main__":

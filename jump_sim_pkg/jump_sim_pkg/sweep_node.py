@@ -66,8 +66,9 @@ class SweepNode(Node):
                                     callback_group=MutuallyExclusiveCallbackGroup(),
                                     result_timeout=RESULT_KEPT_FOR, **ACTION_QOS)
         self._sweep_over = self.create_guard_condition(lambda: None)  # wakes the executor
-        self.get_logger().info(f"serving {SWEEP_ACTION}; every row on {DESIGN_TOPIC} and "
-                               f"{RESULT_TOPIC}")
+        self.get_logger().info(f"serving {self.resolve_topic_name(SWEEP_ACTION)}; every row on "
+                               f"{self.resolve_topic_name(DESIGN_TOPIC)} and "
+                               f"{self.resolve_topic_name(RESULT_TOPIC)}")
 
     def plan(self, goal: SimulateSweep.Goal, id_prefix: str):
         """(points, settings, workers, scheduler) of a goal; sweep.GridError names a bad field."""
