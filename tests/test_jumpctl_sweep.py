@@ -82,3 +82,38 @@ def test_figure_5_by_simulation_draws_every_leg_length(tmp_path):
     png = tmp_path / "fig5_sim_force_h_max.png"
     assert done.stdout.strip() == str(png) and png.read_bytes()[:4] == b"\x89PNG"
     assert "20 rows, 20 passed" in done.stderr
+
+
+def test_a_recorded_sweep_runs_through_the_stack_and_its_bag_holds_every_row(start_stack,
+                                                                            tmp_path):
+    from mcap_ros2.reader import read_ros2_messages
+
+    start_stack(nodes=("monitor_node", "sweep_node"))
+    grid = ["--jump-rate", "0.92", "--leg-length", "0.01,0.02", "--mass-rate", "1.9",
+            "--force-scale", "1,0.9", "--landing", "none", "--workers", "1"]
+    recorded = run_jumpctl("sweep", *grid, "--out", str(tmp_path / "stack.csv"),
+                           "--record", str(tmp_path / "sweep.mcap"))
+    assert recorded.returncode == 1, recorded.stderr  # the 0.9 rows fail
+    assert "recorded" in recorded.stderr and "4 rows, 2 passed, 2 failed" in recorded.stderr
+    local = run_jumpctl("sweep", *grid, "--out", str(tmp_path / "local.csv"))
+    assert local.returncode == 1, local.stderr
+    stack_rows = list(csv.DictReader((tmp_path / "stack.csv").open()))
+    local_rows = list(csv.DictReader((tmp_path / "local.csv").open()))
+    # the same table through the sweep node as in this process, but for ids and wall times
+    skip = {"design_id", "wall_time [s]"}
+    assert [{k: v for k, v in row.items() if k not in skip} for row in stack_rows] == [
+        {k: v for k, v in row.items() if k not in skip} for row in local_rows]
+    messages: dict[str, list] = {}
+    for message in read_ros2_messages(str(tmp_path / "sweep" / "sweep.mcap")):
+        messages.setdefault(message.channel.topic, []).append(message.ros_msg)
+    ids = [row["design_id"] for row in stack_rows]
+    for topic in ("/jump/design", "/jump/result", "/jump/verdict"):
+        assert sorted(m.design_id for m in messages[topic]) == sorted(ids), topic
+    passed = {v.design_id: v.passed for v in messages["/jump/verdict"]}
+    assert [passed[row["design_id"]] for row in stack_rows] == [
+        row["passed"] == "True" for row in stack_rows]
+
+
+def test_a_recorded_figure_is_refused():
+    done = run_jumpctl("sweep", "--figure", "5", "--record", "/tmp/never")
+    assert done.returncode == 2 and "--record" in done.stderr

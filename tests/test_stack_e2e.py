@@ -20,6 +20,8 @@ from rcl_interfaces.srv import GetParameters
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
+from mcap_ros2.reader import read_ros2_messages
+
 from jump_sim_pkg import convert
 
 from conftest import run_jumpctl
@@ -123,7 +125,7 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
     time.sleep(2.5)
     summaries = [(s, array.header.stamp.sec + 1e-9 * array.header.stamp.nanosec)
                  for array in diagnostics for s in array.status
-                 if s.name == "jump_monitor: summary"]
+                 if s.name == "monitor_node: summary"]
     after = [(s, t) for s, t in summaries if f"last: design {d.design_id}" in s.message]
     assert len(after) >= 2, [s.message for s, _ in summaries]
     assert all(s.level == DiagnosticStatus.WARN for s, _ in after)
@@ -499,9 +501,11 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client,
     params = tmp_path / "stack.yaml"  # the launch file's format; --param overrides it
     params.write_text("monitor_node:\n  ros__parameters:\n    landing_load_tolerance: 0.03\n"
                       "    h_max_tolerance: 0.02\n")
+    bag = tmp_path / "stack"
     up = subprocess.Popen([str(root / "jumpctl"), "up", "--params-file", str(params),
-                           "--param", "monitor_node:h_max_tolerance=0.01"],
-                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                           "--param", "monitor_node:h_max_tolerance=0.01",
+                           "--record", str(bag) + ".mcap"],
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                           start_new_session=True)
     try:
         assert stack_client.stack_ready(READY), "jumpctl up did not bring the stack up"
@@ -514,13 +518,28 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client,
         children = subprocess.run(["pgrep", "-P", str(up.pid)], capture_output=True,
                                   text=True).stdout.split()
         assert len(children) == 4, children  # design, sim, monitor and sweep node processes
+        for line in up.stdout:  # until the recorder has matched the nodes' publishers
+            if "recording into" in line:
+                break
         d = design(stack_client)
         assert stack_client.simulate(d, SimSettings()).success
+        assert stack_client.verdict(d.design_id) is not None
+        time.sleep(1.5)  # the verdict's /diagnostics status and a summary reach the recorder
         up.send_signal(signal.SIGINT)
         assert up.wait(timeout=15.0) == 0
         for pid in children:
             with pytest.raises(ProcessLookupError):
                 os.kill(int(pid), 0)
+        # the stack's recording of the run: its design, result, trajectory and verdict
+        assert "recorded" in up.stderr.read()
+        recorded: dict[str, list] = {}
+        for message in read_ros2_messages(str(bag / "stack.mcap")):
+            recorded.setdefault(message.channel.topic, []).append(message.ros_msg)
+        for topic in ("/jump/design", "/jump/result", "/jump/trajectory", "/jump/verdict"):
+            assert [m.design_id for m in recorded.get(topic, [])] == [d.design_id], (
+                topic, {t: len(m) for t, m in recorded.items()})
+        assert any(s.name == "monitor_node: summary" for a in recorded["/diagnostics"]
+                   for s in a.status)
     finally:
         if up.poll() is None:
             os.killpg(up.pid, signal.SIGKILL)
@@ -578,6 +597,36 @@ def test_the_robot_is_described_and_drawn_for_rviz_on_the_sim_clock(start_stack,
                for l, b in zip(leg, body))
 
 
+def test_every_node_reports_its_status_every_second(start_stack, stack_client):
+    start_stack(nodes=("design_node", "sim_node", "monitor_node", "sweep_node"))
+    assert stack_client.stack_ready(READY)
+    arrays = []
+    stack_client.node.create_subscription(DiagnosticArray, "/diagnostics", arrays.append,
+                                          RELIABLE_EVENTS)
+    time.sleep(1.0)
+    d = design(stack_client)
+    assert stack_client.simulate(d, SimSettings()).success
+    time.sleep(3.2)
+    statuses = {}
+    for array in arrays:
+        for status in array.status:
+            stamp = array.header.stamp.sec + 1e-9 * array.header.stamp.nanosec
+            statuses.setdefault(status.name, []).append((stamp, status))
+    for name in ("design_node: design service", "sim_node: simulation",
+                 "monitor_node: summary", "sweep_node: sweeps"):
+        seen = statuses.get(name, [])
+        assert len(seen) >= 3, (name, sorted(statuses))
+        gaps = [b - a for (a, _), (b, _) in zip(seen, seen[1:])]
+        assert all(0.5 < gap < 1.5 for gap in gaps), (name, gaps)
+        assert seen[-1][1].hardware_id == "/" + name.split(":")[0]
+    values = lambda name: {kv.key: kv.value for kv in statuses[name][-1][1].values}  # noqa: E731
+    assert values("design_node: design service")["designed"] == "1"
+    sim = values("sim_node: simulation")
+    assert (sim["runs"], sim["OK"], sim["queued"]) == ("1", "1", "0")
+    assert float(sim["sim_clock"]) > 0.3  # the 0.1 m jump's sim time has passed on it
+    assert values("sweep_node: sweeps")["sweeps"] == "0"
+
+
 def test_the_monitor_s_summary_goes_on_under_sim_time_with_no_clock(start_stack, stack_client):
     # with use_sim_time, /clock ticks only during a jump: the summary and the missing-result
     # check run on the wall clock, and a monitor before any jump still reports every second
@@ -587,6 +636,6 @@ def test_the_monitor_s_summary_goes_on_under_sim_time_with_no_clock(start_stack,
     stack_client.node.create_subscription(
         DiagnosticArray, "/diagnostics",
         lambda array: summaries.extend(s for s in array.status
-                                       if s.name == "jump_monitor: summary"), RELIABLE_EVENTS)
+                                       if s.name == "monitor_node: summary"), RELIABLE_EVENTS)
     time.sleep(3.5)
     assert len(summaries) >= 2, summaries

@@ -11,7 +11,7 @@ from rclpy.node import Node
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.srv import ComputeDesign
 
-from jump_design_pkg import convert, model, quantities
+from jump_design_pkg import convert, diagnostics, model, quantities
 from jump_design_pkg.wire import DESIGN_QOS, DESIGN_SERVICE, DESIGN_TOPIC
 from jump_design_pkg.runtime import run_node
 
@@ -38,8 +38,16 @@ class DesignNode(Node):
         self._unpublished: collections.deque[DesignMsg] = collections.deque()
         self._publish_guard = self.create_guard_condition(self._publish_designs)
         self._service = self.create_service(ComputeDesign, DESIGN_SERVICE, self._on_request)
+        self._answered = collections.Counter()  # designed, refused, failed
+        diagnostics.report_every_second(self, "design service", self._status)
         self.get_logger().info(f"serving {self.resolve_service_name(DESIGN_SERVICE)}, "
                                f"publishing {self.resolve_topic_name(DESIGN_TOPIC)}")
+
+    def _status(self) -> tuple[int, str, dict]:
+        """Its status every second: the requests answered since it started."""
+        counts = {name: self._answered[name] for name in ("designed", "refused", "failed")}
+        level = diagnostics.WARN if counts["failed"] else diagnostics.OK  # a bug: see the log
+        return level, ", ".join(f"{n} {name}" for name, n in counts.items()), counts
 
     def _check_parameters(self, params) -> SetParametersResult:
         """Refuse design constants that are not floating point (ranges are checked by rclpy)."""
@@ -73,11 +81,13 @@ class DesignNode(Node):
             response.success = False
             response.message = str(error)
             self.get_logger().warning(f"refused: {error}", throttle_duration_sec=1.0)
+            self._answered["refused"] += 1
             return response
         except Exception as error:  # noqa: BLE001 - the node must keep serving
             response.success = False
             response.message = f"internal error: {type(error).__name__}: {error}"
             self.get_logger().error(response.message)
+            self._answered["failed"] += 1
             return response
         msg = convert.fill_design_msg(response.design, design, objective,
                                       convert.new_design_id())
@@ -92,6 +102,7 @@ class DesignNode(Node):
                             + limits_warning(design))
         self._unpublished.append(msg)
         self._publish_guard.trigger()
+        self._answered["designed"] += 1
         return response
 
 

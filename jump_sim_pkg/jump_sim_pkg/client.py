@@ -161,6 +161,15 @@ class StackClient(DesignClient):
         return self._await_result(self.last_sweep_goal, self._sweep, "the sweep node",
                                   timeout_sec)
 
+    def sweep_ready(self, timeout_sec: float) -> bool:
+        """True once a sweep node and a monitor are both there (one deadline)."""
+        deadline = time.monotonic() + timeout_sec
+        if self._sweep is None:
+            self._sweep = _SerialActionClient(self.node, SimulateSweep, SWEEP_ACTION,
+                                              **ACTION_QOS)
+        return (poll_until(self._sweep.server_is_ready, timeout_sec, self.context)
+                and self.wait_for_monitor(max(0.0, deadline - time.monotonic())))
+
     def verdict(self, design_id: str, timeout_sec: float = 10.0) -> Optional[JumpVerdict]:
         """The monitor's verdict on a design id, waiting up to timeout_sec for it."""
         with self._verdict_arrived:

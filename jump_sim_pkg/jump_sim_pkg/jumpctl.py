@@ -6,8 +6,10 @@
   jumpctl jump   --jump-rate J --leg-length L [--mass-rate M] [--force-scale S] [--strict]
                  [--record BAG] [--trajectory FILE.csv] [--json] [--namespace NS]
   jumpctl sweep  --jump-rate V --leg-length V [--mass-rate V] [--workers N] [--out FILE.csv]
+                 [--record BAG] [--namespace NS]
   jumpctl sweep  --figure 5|8 [--out DIR]
-  jumpctl up     [--auto] [--param NODE:NAME=VALUE] [--params-file FILE.yaml] [--namespace NS]
+  jumpctl up     [--auto] [--param NODE:NAME=VALUE] [--params-file FILE.yaml] [--record BAG]
+                 [--namespace NS]
   jumpctl plot   [--out DIR]
 
 `design` and `export` answer from the design library in this process (`design --service`: from
@@ -193,14 +195,18 @@ def cmd_export(args) -> int:
     return EXIT_OK
 
 
+def _verdict_dict(verdict) -> dict:
+    """A JumpVerdict's fields as the JSON object's "verdict" (None: no verdict came)."""
+    if verdict is None:
+        return {"passed": False, "missing": True, "reason": "no verdict from the monitor"}
+    return {field: getattr(verdict, field) for field in verdict.get_fields_and_field_types()
+            if field not in ("header", "design_id")}
+
+
 def jump_report(design: dict, result: JumpResult, verdict) -> dict:
     """The JSON object of `jumpctl jump`: design, sim and verdict."""
     from jump_sim_pkg.convert import result_to_dict
-    verdict_dict = {"passed": False, "missing": True, "reason": "no verdict from the monitor"}
-    if verdict is not None:
-        verdict_dict = {field: getattr(verdict, field) for field in verdict.get_fields_and_field_types()
-                        if field not in ("header", "design_id")}
-    return {"design": design, "sim": result_to_dict(result), "verdict": verdict_dict}
+    return {"design": design, "sim": result_to_dict(result), "verdict": _verdict_dict(verdict)}
 
 
 def jump_table(report: dict) -> str:
@@ -275,19 +281,27 @@ def run_jump_call(client, args) -> tuple[int, dict]:
 RECORD_TAIL = 1.2  # [s]
 
 
+# What a sweep through the stack publishes on: its rows' designs and results (the sweep node),
+# their verdicts and every node's status (the monitor).
+SWEEP_PUBLISHES = ("jump/design", "jump/result", "jump/verdict", "/diagnostics")
+
+
 def _recorded(client, args) -> tuple[int, dict]:
     """run_jump_call with everything the stack publishes meanwhile recorded (--record)."""
-    import time
     from jump_sim_pkg.record import Recorder
     with Recorder(client.node, args.record) as recorder:
         recorder.wait_matched()
         outcome = run_jump_call(client, args)
         time.sleep(RECORD_TAIL)
+    _say_recorded(recorder)
+    return outcome
+
+
+def _say_recorded(recorder) -> None:
     counts = {topic: n for topic, n in recorder.counts.items() if n}
     print(f"recorded {sum(counts.values())} messages on {len(counts)} topics into "
           f"{recorder.folder} (a rosbag2 bag, MCAP storage: ros2 bag info {recorder.folder})",
           file=sys.stderr)
-    return outcome
 
 
 def cmd_jump(args) -> int:
@@ -297,12 +311,7 @@ def cmd_jump(args) -> int:
         raise Refused(f"--force-scale: must be a finite number > 0, got {args.force_scale!r}")
     _check_out_file(args.render, ".png", "--render")
     _check_out_file(args.trajectory, ".csv", "--trajectory")
-    if args.record:
-        from jump_sim_pkg.record import bag_folder
-        try:
-            bag_folder(args.record)  # refused before any work
-        except ValueError as error:
-            raise Refused(str(error)) from None
+    _check_record(args.record)
     namespace = _namespace(args)
     with StackClient("jumpctl_jump", namespace=namespace) as client:
         with stack_for_call(client, ("design_node", "sim_node", "monitor_node"),
@@ -347,6 +356,15 @@ def _progress(total: int, label: str):
                 dynamic_ncols=True)
 
 
+def _check_record(path: Optional[str]) -> None:
+    """Refuse a --record bag that cannot be written, before any work is done."""
+    from jump_sim_pkg.stack import check_record
+    try:
+        check_record(path)
+    except ValueError as error:
+        raise Refused(str(error)) from None
+
+
 def _check_out_file(path: Optional[str], suffix: str, option: str = "--out") -> None:
     """Refuse an output file that cannot be written, before any work is done."""
     import os
@@ -389,8 +407,11 @@ def cmd_sweep(args) -> int:
     if args.workers is not None and not 1 <= args.workers <= sweep.MAX_WORKERS:
         raise Refused(f"--workers: must be 1 to {sweep.MAX_WORKERS}, got {args.workers}")
     if args.figure is not None:
+        if args.record:
+            raise Refused("--record: records a sweep of a grid, not --figure")
         return _sweep_figure(args, scheduler)
     _check_out_file(args.out, ".jsonl" if args.json else ".csv")
+    _check_record(args.record)
     request = design_request(argparse.Namespace(jump_rate=None, leg_length=1.0, mass_rate=None,
                                                 set=args.set))
     from jump_design_pkg import model
@@ -417,10 +438,21 @@ def cmd_sweep(args) -> int:
     if workers is None and scheduler is None and len(points) <= sweep.IN_PROCESS_ROWS:
         workers = 1  # a cluster costs more to start than a handful of jumps take
     start = time.perf_counter()
-    with _progress(len(points), "sweep") as bar:
-        rows = _on_cluster(lambda: sweep.run_sweep(points, settings, workers=workers,
-                                                   scheduler=scheduler,
-                                                   on_row=lambda row: bar.update(1)), scheduler)
+    if args.record:
+        from jump_msgs_defs.action import SimulateSweep
+        goal = SimulateSweep.Goal(
+            leg_length=grid.leg_length, jump_rate=grid.jump_rate,
+            force_mass_rate=grid.force_mass_rate, mass_rate=grid.mass_rate,
+            force_scale=grid.force_scale, constants=request.constants,
+            sizing=SIZINGS.index(args.sizing), workers=workers or 0, scheduler=scheduler or "",
+            settings=SimSettings(landing_mode=int(config.landing) if args.landing else 0))
+        rows = _recorded_sweep(goal, points, args)
+    else:
+        with _progress(len(points), "sweep") as bar:
+            rows = _on_cluster(lambda: sweep.run_sweep(points, settings, workers=workers,
+                                                       scheduler=scheduler,
+                                                       on_row=lambda row: bar.update(1)),
+                               scheduler)
     wall = time.perf_counter() - start
     out = open(args.out, "w", newline="") if args.out else sys.stdout
     try:
@@ -437,6 +469,36 @@ def cmd_sweep(args) -> int:
             out.close()
     print(_summary_line(sweep.summary(rows, wall), args.out), file=sys.stderr)
     return EXIT_OK if all(row["verdict"]["passed"] for row in rows) else EXIT_FAILED
+
+
+def _recorded_sweep(goal, points: list, args) -> list[dict]:
+    """A sweep goal of the grid `points` through the stack's sweep node, judged by its
+    monitor, with everything the stack publishes meanwhile recorded (--record); the rows done
+    as run_sweep gives them."""
+    import dataclasses
+    from jump_sim_pkg.client import StackClient
+    from jump_sim_pkg.convert import result_to_dict
+    from jump_sim_pkg.record import Recorder
+    with StackClient("jumpctl_sweep", namespace=_namespace(args)) as client:
+        with stack_for_call(client, ("monitor_node", "sweep_node"), client.sweep_ready):
+            with Recorder(client.node, args.record) as recorder:
+                recorder.wait_matched(published=SWEEP_PUBLISHES)
+                with _progress(len(points), "sweep") as bar:
+                    answer = client.sweep(goal, on_feedback=lambda feedback: bar.update(
+                        feedback.rows_done - bar.n))
+                if answer is None:
+                    raise RuntimeError(f"no sweep result: {client.last_failure or 'refused'}")
+                if not answer.success and not answer.results:
+                    raise Refused(answer.message)
+                time.sleep(RECORD_TAIL)
+        _say_recorded(recorder)
+    def point(design_id: str) -> dict:  # a row's id ends in its index in the grid
+        return dataclasses.asdict(points[int(design_id.rsplit("-", 1)[1])])
+
+    return [{"point": point(result.design_id),
+             "design": design_convert.design_msg_to_dict(result.design),
+             "sim": result_to_dict(result), "verdict": _verdict_dict(verdict)}
+            for result, verdict in zip(answer.results, answer.verdicts)]
 
 
 def _percent(fraction: float) -> str:
@@ -494,11 +556,12 @@ def _sweep_figure(args, scheduler: Optional[str]) -> int:
 
 def cmd_up(args) -> int:
     from jump_sim_pkg.stack import run_foreground, stack_params
+    _check_record(args.record)
     try:
         params = stack_params(args.param, args.params_file)
     except ValueError as error:
         raise Refused(str(error)) from None
-    return run_foreground(args.auto, params, _namespace(args))
+    return run_foreground(args.auto, params, _namespace(args), args.record)
 
 
 def cmd_plot(args) -> int:
@@ -599,6 +662,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="one JSON object per row, as `jumpctl jump --json` prints")
     p.add_argument("--figure", type=int, choices=[5, 8], default=None,
                    help="the paper's Fig. 5 or Fig. 8 by simulation (PNG into --out DIR)")
+    p.add_argument("--record", metavar="BAG[.mcap]",
+                   help="run the grid through the stack's sweep node (its monitor judges "
+                        "each row) and record everything the stack publishes meanwhile into "
+                        "a new rosbag2 bag folder BAG (MCAP storage)")
+    namespace_arg(p)
     p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("up", help="run the whole stack in the foreground until Ctrl-C")
@@ -607,6 +675,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--params-file", metavar="FILE.yaml",
                    help="ROS 2 parameters YAML (node names or /** with ros__parameters), as "
                         "the launch file's params_file takes; --param items override it")
+    p.add_argument("--record", metavar="BAG[.mcap]",
+                   help="record everything the stack publishes, until it stops, into a new "
+                        "rosbag2 bag folder BAG (MCAP storage, BAG/BAG.mcap)")
     namespace_arg(p)
     p.set_defaults(func=cmd_up)
 

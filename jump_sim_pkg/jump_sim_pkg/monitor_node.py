@@ -11,7 +11,8 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from jump_design_pkg.convert import design_msg_to_dict
-from jump_design_pkg.wire import (DESIGN_QOS, DESIGN_TOPIC, DIAGNOSTICS_QOS, DIAGNOSTICS_TOPIC,
+from jump_design_pkg import diagnostics
+from jump_design_pkg.wire import (DESIGN_QOS, DESIGN_TOPIC, DIAGNOSTICS_TOPIC,
                                   PHASE_QOS, PHASE_TOPIC, RESULT_QOS, RESULT_TOPIC,
                                   SWEEP_ID_PREFIX, VERDICT_QOS, VERDICT_TOPIC)
 from jump_design_pkg.runtime import run_node
@@ -23,10 +24,7 @@ from jump_sim_pkg.convert import result_to_dict, verdict_msg
 from jump_sim_pkg.verdict import TOLERANCE_NAMES, Tolerances, judge, leg_fails
 
 KEPT_DESIGNS = 10000  # designs remembered for pairing, oldest forgotten first [-]
-# The monitor's summary status goes out on /diagnostics this often, jump or no jump, so that an
-# aggregator never shows the stack STALE between jumps (diagnostic_updater's default rate).
-DIAGNOSTICS_PERIOD = 1.0  # [s]
-SUMMARY_NAME = "jump_monitor: summary"
+SUMMARY_TASK = "summary"  # the monitor's status every second: "monitor_node: summary"
 
 
 class MonitorNode(Node):
@@ -54,8 +52,7 @@ class MonitorNode(Node):
         # must not re-arm a deadline. A new run starts CROUCHED.
         self._finished: "collections.OrderedDict[str, None]" = collections.OrderedDict()
         self._verdict_pub = self.create_publisher(JumpVerdict, VERDICT_TOPIC, VERDICT_QOS)
-        self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
-                                               DIAGNOSTICS_QOS)
+        self._diag_pub = diagnostics.status_publisher(self)
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, DESIGN_QOS)
         self.create_subscription(JumpState, PHASE_TOPIC, self._on_phase, PHASE_QOS)
         self.create_subscription(JumpResult, RESULT_TOPIC, self._on_result, RESULT_QOS)
@@ -65,7 +62,7 @@ class MonitorNode(Node):
         self.create_timer(0.1, self._check_missing, clock=steady)
         self._counts = collections.Counter()  # judged, passed, failed, missing
         self._last = (DiagnosticStatus.OK, "no jump judged yet")  # level, what it was
-        self.create_timer(DIAGNOSTICS_PERIOD, self._publish_summary, clock=steady)
+        diagnostics.report_every_second(self, SUMMARY_TASK, self._summary, self._diag_pub)
         resolve = self.resolve_topic_name
         self.get_logger().info(f"checking {resolve(RESULT_TOPIC)} against "
                                f"{resolve(DESIGN_TOPIC)}; verdicts on {resolve(VERDICT_TOPIC)} "
@@ -177,19 +174,14 @@ class MonitorNode(Node):
             self.get_logger().warning(f"design {design_id}: {verdict.reason}")
 
 
-    def _publish_summary(self) -> None:
+    def _summary(self) -> tuple[int, str, dict]:
         """The summary status: the level of the last verdict, how many were judged, how many
         runs are awaited now."""
         level, last = self._last
         counts = {name: self._counts[name] for name in ("judged", "passed", "failed", "missing")}
         counts["awaited"] = len(self._deadlines)
         message = ", ".join(f"{value} {name}" for name, value in counts.items()) + f"; {last}"
-        status = DiagnosticStatus(level=level, name=SUMMARY_NAME, message=message,
-                                  hardware_id=self.get_name(),
-                                  values=[KeyValue(key=k, value=str(v)) for k, v in counts.items()])
-        array = DiagnosticArray(status=[status])
-        array.header.stamp = self.get_clock().now().to_msg()
-        self._diag_pub.publish(array)
+        return level, message, counts
 
 
 def main(args=None) -> None:

@@ -107,14 +107,21 @@ class Recorder:
                 msg_type, topic, functools.partial(self._write, connection), live, raw=True))
             self.counts[topic] = 0
 
-    def wait_matched(self, timeout_sec: float = MATCH_TIMEOUT) -> None:
-        """Until each subscription has matched the publishers the graph shows for its topic."""
+    def wait_matched(self, timeout_sec: float = MATCH_TIMEOUT,
+                     published=tuple(topic for topic, _, _ in TOPICS)) -> bool:
+        """Until each subscription has matched the publishers the graph shows for its topic,
+        and at least one on each topic of `published` (the stack's design, sim and monitor
+        nodes publish on every one of TOPICS): a graph only just joined shows none yet.
+        False if timeout_sec passed first."""
+        wanted = {self._node.resolve_topic_name(topic) for topic in published}
         deadline = time.monotonic() + timeout_sec
         while time.monotonic() < deadline:
-            if all(sub.get_publisher_count() >= self._node.count_publishers(sub.topic_name)
+            if all(sub.get_publisher_count() >= max(self._node.count_publishers(sub.topic_name),
+                                                    sub.topic_name in wanted)
                    for sub in self._subscriptions):
-                return
+                return True
             time.sleep(0.01)
+        return False
 
     def _write(self, connection, data: bytes) -> None:
         with self._lock:

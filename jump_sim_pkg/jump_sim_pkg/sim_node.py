@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import math
 import queue
@@ -27,6 +28,7 @@ from jump_design_pkg.wire import (ACTION_QOS, CLOCK_QOS, CLOCK_TOPIC, DESIGN_QOS
                                   RESULT_TOPIC, ROBOT_DESCRIPTION_QOS, ROBOT_DESCRIPTION_TOPIC,
                                   SIMULATE_ACTION, STATE_QOS, STATE_TOPIC, SWEEP_ID_PREFIX,
                                   TRAJECTORY_QOS, TRAJECTORY_TOPIC)
+from jump_design_pkg import diagnostics
 from jump_design_pkg.runtime import run_node
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import Design as DesignMsg
@@ -242,6 +244,8 @@ class SimNode(Node):
 
         self._runs: "queue.Queue[Optional[_Run]]" = queue.Queue()
         self._goals_open = 0  # accepted goals whose _execute has not returned
+        self._ran = collections.Counter()  # runs by their Status name, and "failed" (a bug)
+        diagnostics.report_every_second(self, "simulation", self._status)
         # wakes the executor when a run is over, so the goal awaiting it resumes
         self._run_over = self.create_guard_condition(lambda: None)
         self._worker = threading.Thread(target=self._work, name="mujoco_runs", daemon=True)
@@ -255,6 +259,17 @@ class SimNode(Node):
                   CLOCK_TOPIC, MARKERS_TOPIC, ROBOT_DESCRIPTION_TOPIC)
         self.get_logger().info(f"serving {self.resolve_topic_name(SIMULATE_ACTION)}; publishing "
                                + ", ".join(map(self.resolve_topic_name, topics)))
+
+    def _status(self) -> tuple[int, str, dict]:
+        """Its status every second: the runs since it started, by outcome, those queued, and
+        the sim clock."""
+        ran = dict(self._ran)  # one copy: the worker thread counts on meanwhile
+        values = {"runs": sum(ran.values()), **ran, "queued": self._runs.qsize(),
+                  "sim_clock": f"{self._sim_clock:.6f}"}
+        level = diagnostics.WARN if ran.get("failed") else diagnostics.OK  # a bug: the log
+        outcomes = ", ".join(f"{n} {name}" for name, n in sorted(ran.items()))
+        return level, (f"{values['runs']} runs ({outcomes or 'none yet'}), {values['queued']} "
+                       f"queued, sim clock {self._sim_clock:.3f} s"), values
 
     def _check_parameters(self, params) -> SetParametersResult:
         for param in params:
@@ -409,6 +424,7 @@ class SimNode(Node):
             except Exception as bug:  # not a fault of the run (those are results): goal aborts
                 self.get_logger().error(f"design {run.design.design_id}: run failed: {bug!r}")
                 error = bug
+            self._ran["failed" if error else Status(result[0].status).name] += 1
             if run.done is not None:
                 if error is None:
                     run.done.set_result(result)

@@ -7,6 +7,7 @@ full ROS 2 install `ros2 launch jump_sim_pkg jump_stack.launch.py` starts the sa
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import os
 import signal
@@ -259,10 +260,12 @@ def _wait_until_up(stack: "Stack") -> list[str]:
     return stack.dead()
 
 
-def run_foreground(auto: bool, params: dict[str, dict], namespace: str = "") -> int:
-    """Run the stack in `namespace` until Ctrl-C (or SIGTERM) or until a node dies; returns an
-    exit status (2: a stack already runs in this ROS domain and namespace, whose every goal
-    two stacks would answer)."""
+def run_foreground(auto: bool, params: dict[str, dict], namespace: str = "",
+                   record: Optional[str] = None) -> int:
+    """Run the stack in `namespace` until Ctrl-C (or SIGTERM) or until a node dies, recording
+    everything it publishes into the new bag `record` if given; returns an exit status (2: a
+    stack already runs in this ROS domain and namespace, whose every goal two stacks would
+    answer)."""
     def interrupt(*_) -> None:
         raise KeyboardInterrupt()
 
@@ -285,6 +288,7 @@ def run_foreground(auto: bool, params: dict[str, dict], namespace: str = "") -> 
         params.setdefault("sim_node", {})["auto_simulate"] = True
         params.setdefault("monitor_node", {})["expect_every_design"] = True
     stack = Stack(params=params, namespace=namespace)
+    recording = contextlib.ExitStack()
     try:
         stack.start()
         failed = _wait_until_up(stack)
@@ -292,6 +296,8 @@ def run_foreground(auto: bool, params: dict[str, dict], namespace: str = "") -> 
             print(f"jump stack: refused: {', '.join(failed)} did not start (a parameter it "
                   f"refused? its message is above); stopping the rest", file=sys.stderr)
             return 2
+        if record:
+            recording.enter_context(_recording(record, stack.namespace))
         where = f" in {stack.namespace}" if stack.namespace != "/" else ""
         print(f"jump stack up{where}: {', '.join(stack.nodes)}"
               f"{' (auto: every design is simulated)' if auto else ''}; Ctrl-C stops it",
@@ -305,7 +311,27 @@ def run_foreground(auto: bool, params: dict[str, dict], namespace: str = "") -> 
     except KeyboardInterrupt:
         return 0
     finally:
+        recording.close()  # the bag is finished before the nodes go
         stack.stop()
+
+
+@contextlib.contextmanager
+def _recording(path: str, namespace: str):
+    """A Recorder of the stack in `namespace` on a node of its own, while open; says what it
+    recorded when it closes."""
+    from jump_design_pkg.client import RosClient
+    from jump_sim_pkg.record import Recorder
+    with RosClient("jump_stack_recorder", background=True, handle_signals=False,
+                   namespace=namespace) as client:
+        with Recorder(client.node, path) as recorder:
+            if not recorder.wait_matched(START_WAIT):
+                print("jump stack: the recorder did not match every node's publishers within "
+                      f"{START_WAIT:g} s; recording what it has", file=sys.stderr)
+            print(f"jump stack: recording into {recorder.folder}", flush=True)
+            yield recorder
+        counts = {topic: n for topic, n in recorder.counts.items() if n}
+        print(f"jump stack: recorded {sum(counts.values())} messages on {len(counts)} topics "
+              f"into {recorder.folder} (a rosbag2 bag, MCAP storage)", file=sys.stderr)
 
 
 def main(argv=None) -> int:
@@ -319,13 +345,25 @@ def main(argv=None) -> int:
     parser.add_argument("--namespace", default="", metavar="NS",
                         help="start the nodes in this namespace (the stack's names are "
                              "relative: NS/jump/simulate, ...); default the root")
+    parser.add_argument("--record", metavar="BAG[.mcap]",
+                        help="record everything the stack publishes until it stops into a "
+                             "new rosbag2 bag folder BAG (MCAP storage)")
     args = parser.parse_args(argv)
     try:
         params = stack_params(args.param, args.params_file)
         full_namespace(args.namespace)
+        check_record(args.record)
     except ValueError as error:
         parser.error(str(error))
-    return run_foreground(args.auto, params, args.namespace)
+    return run_foreground(args.auto, params, args.namespace, args.record)
+
+
+def check_record(path: Optional[str]) -> None:
+    """Refuse a --record bag that cannot be written (ValueError says why), before anything
+    starts."""
+    if path is not None:
+        from jump_sim_pkg.record import bag_folder
+        bag_folder(path)
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import threading
 import time
+from typing import Optional
 
 import rclpy
 
@@ -16,7 +17,7 @@ from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.task import Future
 
-from jump_design_pkg import model
+from jump_design_pkg import diagnostics, model
 from jump_design_pkg.convert import constants_from_msg, design_msg_from_report
 from jump_design_pkg.runtime import run_node
 from jump_design_pkg.wire import (ACTION_QOS, DESIGN_QOS, DESIGN_TOPIC, RESULT_QOS, RESULT_TOPIC,
@@ -57,6 +58,9 @@ class SweepNode(Node):
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RESULT_QOS)
         self._one_at_a_time = threading.Lock()
         self._goal_count = 0
+        self._rows_done = 0  # every sweep's, since it started
+        self._current: Optional[SimulateSweep.Feedback] = None  # of the sweep under way
+        diagnostics.report_every_second(self, "sweeps", self._status)
         # A goal's execute callback is a coroutine that awaits its sweep, which runs on a
         # thread of its own (one sweep at a time, the others wait for the lock there): no
         # executor thread is held, so cancel requests and new goals are served meanwhile.
@@ -69,6 +73,17 @@ class SweepNode(Node):
         self.get_logger().info(f"serving {self.resolve_topic_name(SWEEP_ACTION)}; every row on "
                                f"{self.resolve_topic_name(DESIGN_TOPIC)} and "
                                f"{self.resolve_topic_name(RESULT_TOPIC)}")
+
+    def _status(self) -> tuple[int, str, dict]:
+        """Its status every second: sweeps and rows since it started, the one under way."""
+        current = self._current
+        values = {"sweeps": self._goal_count, "rows_done": self._rows_done,
+                  "current_rows_done": current.rows_done if current else 0,
+                  "current_rows_total": current.rows_total if current else 0}
+        now = (f"; under way: {current.rows_done} of {current.rows_total} rows"
+               if current else "; idle")
+        return (diagnostics.OK, f"{self._goal_count} sweeps, {self._rows_done} rows{now}",
+                values)
 
     def plan(self, goal: SimulateSweep.Goal, id_prefix: str):
         """(points, settings, workers, scheduler) of a goal; sweep.GridError names a bad field."""
@@ -147,6 +162,7 @@ class SweepNode(Node):
             self._result_pub.publish(result)
             passed = bool(row["verdict"]["passed"])
             feedback.rows_done += 1
+            self._rows_done += 1
             feedback.rows_passed += passed
             feedback.rows_failed += not passed
             now = time.monotonic()
@@ -158,6 +174,7 @@ class SweepNode(Node):
 
         self.get_logger().info(f"sweep of {len(points)} designs on "
                                f"{scheduler or (f'{workers} local workers' if workers else 'a local cluster')}")
+        self._current = feedback
         try:
             rows = sweep.run_sweep(points, settings, workers=workers, scheduler=scheduler,
                                    on_row=on_row,
@@ -167,6 +184,8 @@ class SweepNode(Node):
             return SimulateSweep.Result(success=False, rows_total=len(points),
                                         message=f"scheduler: {type(error).__name__}: {error}"
                                         ), "abort"
+        finally:
+            self._current = None
         done = [row for row in rows if row is not None]
         result = SimulateSweep.Result(rows_total=len(points), rows_done=len(done),
                                       rows_passed=sum(bool(r["verdict"]["passed"]) for r in done))
