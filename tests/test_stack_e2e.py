@@ -431,6 +431,12 @@ def test_jumpctl_jump_exit_codes_json_and_render(start_stack, stack_client, tmp_
     refused = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.1",
                           "--trajectory", str(tmp_path / "jump.txt"))
     assert refused.returncode == 2 and "--trajectory" in refused.stderr
+    refused = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.1",
+                          "--render", str(tmp_path / "jump.avi"))
+    assert refused.returncode == 2 and ".gif" in refused.stderr and ".mp4" in refused.stderr
+    refused = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "1",
+                          "--render", str(tmp_path / "jump.mp4"), "--slow-motion", "1000")
+    assert refused.returncode == 2 and "--slow-motion" in refused.stderr  # 3000 frames at most
 
 
 def test_a_leg_that_buckles_in_the_push_leads_the_verdict_and_fails_strict(start_stack,

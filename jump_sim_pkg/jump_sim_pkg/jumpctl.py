@@ -4,7 +4,8 @@
                  [--sizing paper|strict] [--solve-foot] [--json] [--service]
   jumpctl export --jump-rate J --leg-length L [--mass-rate M] [--urdf FILE] [--mjcf FILE]
   jumpctl jump   --jump-rate J --leg-length L [--mass-rate M] [--force-scale S] [--strict]
-                 [--record BAG] [--trajectory FILE.csv] [--json] [--namespace NS]
+                 [--render FILE.png|gif|mp4 [--slow-motion S]] [--record BAG]
+                 [--trajectory FILE.csv] [--json] [--namespace NS]
   jumpctl sweep  --jump-rate V --leg-length V [--mass-rate V] [--workers N] [--out FILE.csv]
                  [--record BAG] [--namespace NS]
   jumpctl sweep  --figure 5|8 [--out DIR]
@@ -309,7 +310,11 @@ def cmd_jump(args) -> int:
     if args.force_scale is not None and not (math.isfinite(args.force_scale)
                                              and args.force_scale > 0.0):
         raise Refused(f"--force-scale: must be a finite number > 0, got {args.force_scale!r}")
-    _check_out_file(args.render, ".png", "--render")
+    if args.render is not None:
+        from jump_sim_pkg.render import SUFFIXES
+        _check_out_file(args.render, SUFFIXES, "--render")
+        if not (math.isfinite(args.slow_motion) and 0.01 <= args.slow_motion <= 1000.0):
+            raise Refused(f"--slow-motion: 0.01 to 1000, got {args.slow_motion!r}")
     _check_out_file(args.trajectory, ".csv", "--trajectory")
     _check_record(args.record)
     namespace = _namespace(args)
@@ -326,7 +331,10 @@ def cmd_jump(args) -> int:
               f"({report['sim']['message']})", file=sys.stderr)
     elif args.render:
         from jump_sim_pkg.render import render_jump
-        render_jump(report, args.render)
+        try:
+            render_jump(report, args.render, args.slow_motion)
+        except ValueError as error:  # a video too long for its frame budget
+            raise Refused(str(error)) from None
         print(f"rendered {args.render}", file=sys.stderr)
     return status
 
@@ -365,8 +373,9 @@ def _check_record(path: Optional[str]) -> None:
         raise Refused(str(error)) from None
 
 
-def _check_out_file(path: Optional[str], suffix: str, option: str = "--out") -> None:
-    """Refuse an output file that cannot be written, before any work is done."""
+def _check_out_file(path: Optional[str], suffix, option: str = "--out") -> None:
+    """Refuse an output file that cannot be written, or whose name does not end in `suffix`
+    (or one of a tuple of them), before any work is done."""
     import os
     import pathlib
     if path is None:
@@ -374,8 +383,9 @@ def _check_out_file(path: Optional[str], suffix: str, option: str = "--out") -> 
     target = pathlib.Path(path)
     if not path or target.is_dir():
         raise Refused(f"{option} {path!r}: must name a file, not a folder")
-    if target.suffix.lower() != suffix:
-        raise Refused(f"{option} {path!r}: must end in {suffix}")
+    suffixes = (suffix,) if isinstance(suffix, str) else tuple(suffix)
+    if target.suffix.lower() not in suffixes:
+        raise Refused(f"{option} {path!r}: must end in {' or '.join(suffixes)}")
     folder = target.parent
     if not folder.is_dir():
         raise Refused(f"{option} {path!r}: folder {str(folder)!r} does not exist")
@@ -620,7 +630,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the actuator delivers force_scale * F [-] (default: the node's, 1)")
     p.add_argument("--landing", choices=LANDING_MODES, default=None,
                    help="landing model (default: the sim node's parameter, brake)")
-    p.add_argument("--render", metavar="FILE.png", help="also write a filmstrip and a plot")
+    p.add_argument("--render", metavar="FILE.png|gif|mp4",
+                   help="also film the jump: a filmstrip and a height plot (.png) or a video "
+                        "(.gif, .mp4, 30 frames a second)")
+    p.add_argument("--slow-motion", type=_number, default=1.0, metavar="S",
+                   help="a video plays S times slower than real time (default 1)")
     p.add_argument("--trajectory", metavar="FILE.csv",
                    help="write every state sample of the run (the sim node's sample_rate, "
                         "1 kHz of sim time by default) as CSV, SI units")

@@ -28,3 +28,37 @@ def test_filmstrip_has_every_phase_up_to_settled(tmp_path):
     for (label, t), (_, t_wanted) in zip(frames, wanted):
         assert t_wanted - slack <= t < t_wanted + 0.01 * sim["sim_time"], label
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_video_has_a_frame_every_thirtieth_of_a_second_of_its_slow_motion(tmp_path):
+    import imageio.v3 as iio
+    import numpy as np
+
+    from jump_sim_pkg.render import VIDEO_FPS, VIDEO_HEIGHT, VIDEO_WIDTH
+
+    design = design_convert.fill_design_msg(
+        DesignMsg(), model.solve_design(0.01, jump_rate=0.92, mass_rate=1.9)[0], 0, "video")
+    outcome = run_jump(convert.robot_from_design(design), SimConfig())
+    sim = convert.result_to_dict(convert.result_msg(outcome, design))
+    report = {"design": design_convert.design_msg_to_dict(design), "sim": sim}
+    slow = 20.0
+    for suffix in (".mp4", ".gif"):
+        path = tmp_path / f"jump{suffix}"
+        rerun, frames = render_jump(report, str(path), slow)
+        assert rerun.h_max == outcome.h_max
+        times = [t for _, t in frames]
+        period = 1.0 / (VIDEO_FPS * slow)  # [s] of sim time a frame
+        # a frame at (or a sample after) each period of sim time, to the run's end
+        assert times[-1] >= outcome.sim_time - period and len(times) >= outcome.sim_time / period
+        assert all(b >= a for a, b in zip(times, times[1:]))
+        assert {label for label, _ in frames} >= {"crouched", "stroke", "flight", "landing"}
+        video = iio.imread(path, index=None)
+        if suffix == ".gif":  # a GIF merges frames that repeat
+            assert video.shape[1:3] == (VIDEO_HEIGHT, VIDEO_WIDTH)
+            continue
+        assert video.shape == (len(frames), VIDEO_HEIGHT, VIDEO_WIDTH, 3)  # every frame
+        # the robot moves in flight: frames a tenth of the run apart differ
+        flight = [k for k, (label, _) in enumerate(frames) if label == "flight"]
+        step = max(1, len(frames) // 10)
+        a, b = flight[0], min(flight[0] + step, flight[-1])
+        assert np.abs(video[a].astype(int) - video[b].astype(int)).max() > 100
