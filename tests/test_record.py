@@ -22,6 +22,9 @@ def test_a_recorded_jump_reads_back_with_an_independent_reader(start_stack, stac
                                                                tmp_path):
     start_stack()
     assert stack_client.stack_ready(READY)
+    # a jump before the recording: its design and result, kept by their publishers for late
+    # subscribers, must not be in the bag
+    assert run_jumpctl(*JUMP).returncode == 0
     run = run_jumpctl(*JUMP, "--record", str(tmp_path / "jump.mcap"), "--json")
     assert run.returncode == 0, run.stderr
     report = json.loads(run.stdout)

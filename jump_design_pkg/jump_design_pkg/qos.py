@@ -18,8 +18,8 @@ RELIABLE_EVENTS = _reliable(50, DurabilityPolicy.VOLATILE)
 
 # Results: reliable, and the last ones kept (transient local). A result can go out within
 # milliseconds of a goal (a diverging run, a refused one), before the sim node's writer has
-# matched a monitor that the client already sees: volatile, it was lost, and no verdict came.
-# A monitor that starts late judges the kept results of the runs it missed.
+# matched a monitor that the client already sees; kept, it still reaches that monitor, and a
+# monitor that starts late judges the kept results of the runs it missed.
 KEPT_RESULTS = _reliable(50, DurabilityPolicy.TRANSIENT_LOCAL)
 
 # Phase events: reliable, and the last ones kept (transient local) so that a monitor that
@@ -36,9 +36,9 @@ KEPT_TRAJECTORIES = _reliable(32, DurabilityPolicy.TRANSIENT_LOCAL)
 KEPT_VERDICTS = _reliable(100, DurabilityPolicy.TRANSIENT_LOCAL)
 
 # The goal, result and cancel services of the stack's actions. rclpy's default for services
-# keeps 10 requests: 32 goals sent at once through one client lost 22 (never taken by the
-# server, or their answers dropped at the client). Each side keeps this many instead, the
-# bound on the requests of one kind that may be in flight at once.
+# keeps 10 requests, fewer than a script sends at once (a burst beyond them is dropped by the
+# server, or their answers at the client). Each side keeps this many instead, the bound on
+# the requests of one kind that may be in flight at once.
 MAX_REQUESTS_IN_FLIGHT = 1000
 ACTION_REQUESTS = _reliable(MAX_REQUESTS_IN_FLIGHT, DurabilityPolicy.VOLATILE)
 

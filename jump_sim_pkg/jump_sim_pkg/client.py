@@ -16,15 +16,13 @@ from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpVerdict, SimSettings
 
 
-
 class _SerialActionClient(ActionClient):
     """An ActionClient whose requests and the handling of their responses cannot interleave.
 
     rclpy 7.1 sends a goal (result, cancel) request first and records its sequence number
     after; a response that the executor thread takes in between is dropped ("Ignoring
-    unexpected goal response") and that request's future never completes. Seen once in
-    `make test`: a goal to a sim node that accepted it at once got no goal handle in 10 s.
-    Here sending and handling take one lock.
+    unexpected goal response") and that request's future never completes: the goal, accepted
+    by the server, has no handle at the client. Here sending and handling take one lock.
     """
 
     def __init__(self, *args, **kwargs) -> None:

@@ -133,8 +133,8 @@ class JumpSimulation:
         self.robot = robot
         self.config = config
         self.scale = Scale.of(robot)
-        self.time_scales = TimeScales.of(robot, config.force_scale)
         self.scaled = ScaledRobot.of(robot, config.force_scale)
+        self.time_scales = TimeScales.of(self.scaled)
         self.contact = GroundContact.of(self.scaled, robot, config.damping_ratio)
         if config.timestep > 0.0:
             self.dt = config.timestep / self.scale.time
@@ -169,13 +169,16 @@ class JumpSimulation:
             mid = min(self.time_scales.stroke / MID_STROKE_STEPS,
                       MID_STROKE_CONTACT_TIMES * self.time_scales.contact)
             self.mid_stroke_dt = mid if mid >= 4.0 * self.dt else 0.0
-        self.model = build_model(robot, config.force_scale, self.dt, config.damping_ratio)
+        self.model = build_model(robot, config.force_scale, self.dt, config.damping_ratio,
+                                 scaled=self.scaled)
         self.data = mujoco.MjData(self.model)
         m = self.model
-        self._leg_q = m.joint("leg_z").qposadr[0]
-        self._leg_v = m.joint("leg_z").dofadr[0]
-        self._stroke_q = m.joint("stroke").qposadr[0]
-        self._stroke_v = m.joint("stroke").dofadr[0]
+        # the named joints' slots in qpos and qvel, for the step loops to index (a named
+        # lookup per step would cost more than the step)
+        self.leg_q = m.joint("leg_z").qposadr[0]
+        self.leg_v = m.joint("leg_z").dofadr[0]
+        self.stroke_q = m.joint("stroke").qposadr[0]
+        self.stroke_v = m.joint("stroke").dofadr[0]
         self._push = m.actuator("push").id
         self._brake = m.actuator("brake").id
         self._lock = m.equality("lock").id
@@ -203,9 +206,13 @@ class JumpSimulation:
         self._warning_counts = d.warning.number  # a live view of every warning's count
 
     # --- named readouts, scaled units -----------------------------------------------------
+    # From the joint state and the constraint and actuator forces, which every step computes
+    # anyway, rather than MuJoCo sensors (subtreecom, jointactuatorfrc): a sensor is evaluated
+    # at every step, and the loop reads these at a few steps in a hundred; each readout here
+    # is exact for this two-body, two-joint model.
 
     def stroke(self) -> float:
-        return float(self.qpos[self._stroke_q])
+        return float(self.qpos[self.stroke_q])
 
     def _com_of(self, z_foot: float, q: float, v_foot: float, v_q: float) -> tuple[float, float]:
         """Centre-of-mass height and velocity [scaled] from the joint coordinates: the
@@ -216,18 +223,18 @@ class JumpSimulation:
     def com(self) -> tuple[float, float]:
         """Centre-of-mass height and velocity [scaled], from the joint state and body masses."""
         qpos, qvel = self.qpos.tolist(), self.qvel.tolist()
-        return self._com_of(qpos[self._leg_q], qpos[self._stroke_q], qvel[self._leg_v],
-                            qvel[self._stroke_v])
+        return self._com_of(qpos[self.leg_q], qpos[self.stroke_q], qvel[self.leg_v],
+                            qvel[self.stroke_v])
 
     def ground_force(self) -> float:
         """Normal force of the ground on the foot [scaled]: the constraint force on leg_z."""
-        return float(self.qfrc_constraint[self._leg_v])
+        return float(self.qfrc_constraint[self.leg_v])
 
     def leg_force(self) -> float:
         """Compressive force in the leg column [scaled] (see _column_load)."""
         constraint = self.qfrc_constraint.tolist()
-        return _column_load(constraint[self._leg_v], float(self.qfrc_actuator[self._stroke_v]),
-                            constraint[self._stroke_v])
+        return _column_load(constraint[self.leg_v], float(self.qfrc_actuator[self.stroke_v]),
+                            constraint[self.stroke_v])
 
     def sample(self, phase: Phase) -> Sample:
         """The current state in SI units.
@@ -236,17 +243,21 @@ class JumpSimulation:
         it reads each MjData array once and scales with the factors of `_si`."""
         qpos, qvel = self.qpos.tolist(), self.qvel.tolist()
         constraint, actuator = self.qfrc_constraint.tolist(), self.qfrc_actuator.tolist()
-        z_foot, q = qpos[self._leg_q], qpos[self._stroke_q]
-        v_foot, v_q = qvel[self._leg_v], qvel[self._stroke_v]
-        ground, push = constraint[self._leg_v], actuator[self._stroke_v]
+        z_foot, q = qpos[self.leg_q], qpos[self.stroke_q]
+        v_foot, v_q = qvel[self.leg_v], qvel[self.stroke_v]
+        ground, push = constraint[self.leg_v], actuator[self.stroke_v]
         z_com, v_com = self._com_of(z_foot, q, v_foot, v_q)
         time_unit, length, velocity, force = self._si
         return Sample(self.data.time * time_unit, phase,
                       (z_foot + self.body_offset + q) * length, (v_foot + v_q) * velocity,
                       z_foot * length, v_foot * velocity, q * length, v_q * velocity,
                       z_com * length, v_com * velocity, ground * force,
-                      _column_load(ground, push, constraint[self._stroke_v]) * force,
+                      _column_load(ground, push, constraint[self.stroke_v]) * force,
                       push * force)
+
+    def push(self, on: bool) -> None:
+        """The actuator pushes the body along the stroke with its force F, or not at all."""
+        self.ctrl[self._push] = self.force if on else 0.0
 
     def set_contact(self, stroke_held: bool) -> None:
         """Re-tune the ground contact so that it is the same spring and damper under the leg
@@ -271,7 +282,7 @@ class JumpSimulation:
 
     def time_to_touchdown(self) -> float:
         """Scaled time until the foot reaches the ground on its present ballistic path."""
-        z, v = float(self.qpos[self._leg_q]), float(self.qvel[self._leg_v])
+        z, v = float(self.qpos[self.leg_q]), float(self.qvel[self.leg_v])
         return v + math.sqrt(v * v + 2.0 * max(z, 0.0))  # g = 1 in scaled units
 
     def brake_stroke(self, gain: float, hold: float) -> None:
@@ -288,7 +299,7 @@ class JumpSimulation:
 
     def hold_leg(self) -> None:
         """Hold the leg where it is (the equality `hold`), with RK4 steps of mid_stroke_dt."""
-        self.model.eq_data[self._hold][0] = float(self.qpos[self._leg_q])
+        self.model.eq_data[self._hold][0] = float(self.qpos[self.leg_q])
         self.data.eq_active[self._hold] = 1
         self.model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
         self.model.opt.timestep = self.mid_stroke_dt
@@ -298,8 +309,8 @@ class JumpSimulation:
         hold took it: the hold gives under its load by what the coarse steps leave of its
         stiffness (2.2e-7 l at 0.1 m, m^ = 20, J^ = 0.05), and the contact, let go with that
         much more penetration, would kick the leg up at 1.24 times the stroke's load."""
-        self.qpos[self._leg_q] = self.model.eq_data[self._hold][0]
-        self.qvel[self._leg_v] = 0.0
+        self.qpos[self.leg_q] = self.model.eq_data[self._hold][0]
+        self.qvel[self.leg_v] = 0.0
         self.data.eq_active[self._hold] = 0
         self.use_flight_steps(False)
 
@@ -418,8 +429,8 @@ class _Runner:
         self.sample_dt = sim.config.sample_period / s.time if sim.config.sample_period > 0 else math.inf
         self.next_sample = 0.0
         # Paced runs wait for the wall clock at each sample and phase event, not only at the
-        # periodic checks: those come every ~20 ms of sim time, and a reader of depth 5 lost
-        # most of each burst of samples in between (a Python subscriber got 43 % at 1 kHz).
+        # periodic checks: those come every ~20 ms of sim time, and the samples in between
+        # would go out in a burst that a reader of depth 5 mostly drops.
         self.pacer = _Pacer(sim.config.real_time_factor, s.time, should_stop, self.heartbeat)
         self.last_event = time.perf_counter()  # [s] wall time of the last phase event
         self.paced = sim.config.real_time_factor > 0.0
@@ -551,7 +562,7 @@ class _Runner:
     def crouch(self) -> None:
         sim = self.sim
         self.enter(Phase.CROUCHED)
-        sim.data.ctrl[sim._push] = 0.0
+        sim.push(False)
         while sim.data.time < self.settle_time:
             self.advance(math.ceil((self.settle_time - sim.data.time) / sim.dt))
         sim.check_finite()
@@ -566,7 +577,7 @@ class _Runner:
                            f"body's weight {sim.m_body * scale.force:.4g} N: no stroke, no jump")
             self.enter(Phase.SETTLED)
             return False
-        sim.data.ctrl[sim._push] = sim.force
+        sim.push(True)
         if sim.robot.has_foot:  # the body leaves its lower stop (GroundContact.crouched_solref)
             sim.set_contact(stroke_held=False)
         out.t_stroke_start = self.seconds()
@@ -587,7 +598,7 @@ class _Runner:
         while True:
             # Chunks in C while the stop is surely out of reach (half the distance left, at the
             # largest possible acceleration); the last steps before the catch one by one.
-            gap, v = 0.5 * (sim.l_acc - qpos[sim._stroke_q]), abs(qvel[sim._stroke_v])
+            gap, v = 0.5 * (sim.l_acc - qpos[sim.stroke_q]), abs(qvel[sim.stroke_v])
             reach = (math.sqrt(v * v + 2.0 * accel * gap) - v) / accel if gap > 0.0 else 0.0
             chunk = (self.chunk_size(int(reach / sim.dt)) if sim.data.time >= transient_end
                      else 1)
@@ -595,19 +606,19 @@ class _Runner:
                 self.step(chunk)
                 peak = max(peak, sim.leg_force())
                 continue
-            q_prev, v_prev = qpos[sim._stroke_q], qvel[sim._leg_v] + qvel[sim._stroke_v]
+            q_prev, v_prev = qpos[sim.stroke_q], qvel[sim.leg_v] + qvel[sim.stroke_v]
             t_prev = sim.data.time
             self.step_to_stop(stroke_accel)
             peak = max(peak, sim.leg_force())
-            q = qpos[sim._stroke_q]
-            v_body = qvel[sim._leg_v] + qvel[sim._stroke_v]
+            q = qpos[sim.stroke_q]
+            v_body = qvel[sim.leg_v] + qvel[sim.stroke_v]
             if q >= sim.l_acc:
                 frac = (sim.l_acc - q_prev) / (q - q_prev) if q > q_prev else 1.0
                 out.v_stroke_end = (v_prev + frac * (v_body - v_prev)) * scale.velocity
                 out.t_catch = (t_prev + frac * (sim.data.time - t_prev)) * scale.time
                 break
         # The stroke is over: the actuator stops pushing; the end stop pulls the leg up.
-        sim.data.ctrl[sim._push] = 0.0
+        sim.push(False)
         if sim.robot.has_foot:
             sim.set_contact(stroke_held=True)
         # A step's constraint forces are those of the state it starts from: the first step
@@ -617,7 +628,7 @@ class _Runner:
             (z_com, v_com), t_start = sim.com(), self.seconds()
             self.step()
             peak = max(peak, sim.leg_force())
-            if not (self.sim.ground_force() > 0.0 or qvel[sim._leg_v] <= 0.0):
+            if not (self.sim.ground_force() > 0.0 or qvel[sim.leg_v] <= 0.0):
                 break
         out.t_liftoff = t_start
         out.v_liftoff = v_com * scale.velocity
@@ -626,7 +637,7 @@ class _Runner:
         self.z_liftoff = z_com
         self.v_liftoff = v_com
         # In flight the actuator holds the stroke extended against the end stop (internal force).
-        sim.data.ctrl[sim._push] = sim.force
+        sim.push(True)
         self.enter(Phase.FLIGHT)
         return True
 
@@ -640,7 +651,7 @@ class _Runner:
 
         def time_left() -> float:
             """[scaled] until the catch at the held stroke's acceleration, less the approach"""
-            gap, v = sim.l_acc - qpos[sim._stroke_q], qvel[sim._stroke_v]
+            gap, v = sim.l_acc - qpos[sim.stroke_q], qvel[sim.stroke_v]
             return (math.sqrt(v * v + 2.0 * accel * max(gap, 0.0)) - v) / accel - approach
 
         peak = 0.0
@@ -676,7 +687,7 @@ class _Runner:
         if sim.mid_stroke_dt <= 0.0:
             return 0.0
         decel = sim.force / sim.m_body - 1.0  # the brake's most, against gravity [scaled]
-        q, v = sim.qpos[sim._stroke_q], -sim.qvel[sim._stroke_v]  # v > 0: closing the stroke
+        q, v = sim.qpos[sim.stroke_q], -sim.qvel[sim.stroke_v]  # v > 0: closing the stroke
         if decel <= 0.0 or v <= 0.0:
             return 0.0
         # the soonest the body may stop (the brake at its most) or reach the lower end stop
@@ -712,7 +723,7 @@ class _Runner:
                 # drifted off the stop. So in coarse flight the stroke is locked at full
                 # extension, unloaded; the CoM moves the same (internal forces), and
                 # descend() hands the stroke back to the stop and the actuator's hold.
-                sim.data.ctrl[sim._push] = 0.0
+                sim.push(False)
                 sim.lock_stroke(sim.l_acc)
                 coarse = self.coarse_flight = True
             dt = opt.timestep
@@ -744,7 +755,7 @@ class _Runner:
         sim.use_flight_steps(False)
         if coarse:  # the stop and the actuator's hold again (see flight())
             sim.unlock_stroke()
-            sim.data.ctrl[sim._push] = sim.force
+            sim.push(True)
 
     def step_to_stop(self, accel: float) -> None:
         """One fine step, shortened if the stroke would pass its end stop within it: the stop
@@ -752,8 +763,8 @@ class _Runner:
         until the stop catches the leg, is not carried past the catch by up to a step (its
         velocity at lift-off moved by up to 0.017 % with where the step grid fell)."""
         sim = self.sim
-        gap = sim.l_acc + TOUCHDOWN_DEPTH - float(sim.qpos[sim._stroke_q])
-        v = float(sim.qvel[sim._stroke_v])
+        gap = sim.l_acc + TOUCHDOWN_DEPTH - float(sim.qpos[sim.stroke_q])
+        v = float(sim.qvel[sim.stroke_v])
         # semi-implicit Euler at the stroke's relative acceleration: after a step h the stroke
         # has moved h (v + h accel)
         self.step_within((math.sqrt(v * v + 4.0 * accel * gap) - v) / (2.0 * accel)
@@ -774,7 +785,7 @@ class _Runner:
         """One fine step, shortened if the foot would pass the ground within it: contact then
         starts at a step boundary, so the impact does not depend on where in a step it falls."""
         sim = self.sim
-        z, v = float(sim.data.qpos[sim._leg_q]), float(sim.data.qvel[sim._leg_v])
+        z, v = float(sim.data.qpos[sim.leg_q]), float(sim.data.qvel[sim.leg_v])
         # semi-implicit Euler, g = 1: after a step h the foot is at z + h (v - h). Aim just
         # below the ground, so the next step surely starts with the contact in place.
         z += TOUCHDOWN_DEPTH
@@ -797,9 +808,9 @@ class _Runner:
             while sim.data.time < ring_out_end and sim.time_to_touchdown() > sim.dt:
                 self.step()
             sim.lock_stroke()
-            sim.data.ctrl[sim._push] = 0.0
+            sim.push(False)
         while True:
-            t_strike, v_strike = sim.data.time, abs(float(qvel[sim._leg_v]))
+            t_strike, v_strike = sim.data.time, abs(float(qvel[sim.leg_v]))
             self.step_to_ground()
             if sim.ground_force() > 0.0:
                 break
@@ -840,7 +851,7 @@ class _Runner:
                     continue
                 next_check += CHUNK_STEPS
             peak = max(peak, sim.leg_force())
-            if abs(qvel[sim._leg_v]) < limit and abs(qvel[sim._stroke_v]) < limit:
+            if abs(qvel[sim.leg_v]) < limit and abs(qvel[sim.stroke_v]) < limit:
                 quiet_since = sim.data.time if quiet_since is None else quiet_since
                 if sim.data.time - quiet_since >= quiet_needed:
                     break

@@ -17,7 +17,6 @@ import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.qos import DurabilityPolicy, QoSProfile
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -83,8 +82,12 @@ def _typestore():
 class Recorder:
     """Records every stack topic (TOPICS) into a new bag while open; a context manager.
 
-    It subscribes volatile, so that the bag holds what was published while it ran and not the
-    history a kept topic offers a late subscriber (the last design, 50 results)."""
+    It holds what was published while it ran: each subscription asks for what its topic's
+    publishers keep (transient local where they keep history), so that a message published
+    after the recording began still reaches it when a publisher matches it late (discovery is
+    not symmetric: a subscription can see a publisher before that publisher sees it), and
+    the history from before the recording (the last design, 50 results) is left out by its
+    source timestamp."""
 
     def __init__(self, node, path: str) -> None:
         from rosbags.rosbag2 import StoragePlugin, Writer
@@ -95,16 +98,15 @@ class Recorder:
         self.counts: dict[str, int] = {}
         self._writer = Writer(self.folder, version=9, storage_plugin=StoragePlugin.MCAP)
         self._writer.open()
+        self._start = time.time_ns()  # [ns] messages published before this are history
         store = _typestore()
         self._subscriptions = []
         for relative, msg_type, qos in TOPICS:
             topic = node.resolve_topic_name(relative)  # as in the graph: /NS/jump/..., /clock
             connection = self._writer.add_connection(topic, type_name(msg_type), typestore=store,
                                                      serialization_format="cdr")
-            live = QoSProfile(history=qos.history, depth=qos.depth,
-                              reliability=qos.reliability, durability=DurabilityPolicy.VOLATILE)
             self._subscriptions.append(node.create_subscription(
-                msg_type, topic, functools.partial(self._write, connection), live, raw=True))
+                msg_type, topic, functools.partial(self._write, connection), qos, raw=True))
             self.counts[topic] = 0
 
     def wait_matched(self, timeout_sec: float = MATCH_TIMEOUT,
@@ -123,7 +125,9 @@ class Recorder:
             time.sleep(0.01)
         return False
 
-    def _write(self, connection, data: bytes) -> None:
+    def _write(self, connection, data: bytes, info) -> None:
+        if info["source_timestamp"] < self._start:
+            return  # a kept message from before the recording
         with self._lock:
             if self._writer is None:
                 return

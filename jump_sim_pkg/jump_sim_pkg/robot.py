@@ -166,8 +166,8 @@ class TimeScales:
     fall: float  # 1 = sqrt(l / g)
 
     @classmethod
-    def of(cls, robot: RobotSpec, force_scale: float) -> "TimeScales":
-        r = ScaledRobot.of(robot, force_scale)
+    def of(cls, r: "ScaledRobot") -> "TimeScales":
+        """The time constants of a robot in its scaled units."""
         net = r.force - r.body_mass  # net force on the body; its weight is m_b in these units
         stroke = math.sqrt(2.0 * r.stroke * r.body_mass / net) if net > 0 else 1.0
         return cls(stop=math.sqrt(r.reduced_mass / r.stiffness),
@@ -293,19 +293,23 @@ def solref_for(effective_mass: float, stiffness: float, damping_ratio: float,
 
 
 def build_model(robot: RobotSpec, force_scale: float, timestep: float,
-                damping_ratio: float = 1.0) -> mujoco.MjModel:
-    """Compile the robot's MuJoCo model in scaled units with the given timestep [scaled]."""
-    return build_spec(robot, force_scale, timestep, damping_ratio).compile()
+                damping_ratio: float = 1.0,
+                scaled: "ScaledRobot | None" = None) -> mujoco.MjModel:
+    """Compile the robot's MuJoCo model in scaled units with the given timestep [scaled];
+    `scaled` is ScaledRobot.of(robot, force_scale) where the caller has it."""
+    return build_spec(robot, force_scale, timestep, damping_ratio, scaled=scaled).compile()
 
 
 def build_spec(robot: RobotSpec, force_scale: float, timestep: float,
-               damping_ratio: float = 1.0, units: "Scale | None" = None) -> mujoco.MjSpec:
+               damping_ratio: float = 1.0, units: "Scale | None" = None,
+               scaled: "ScaledRobot | None" = None) -> mujoco.MjSpec:
     """The robot's MuJoCo model as an MjSpec, in the robot's scaled units (default) or in
     `units` (Scale.si() for an export): every length, mass, time and force is divided by its
-    unit, so the physics is the same in any of them."""
+    unit, so the physics is the same in any of them. `scaled`: the robot in those units
+    (ScaledRobot.of(robot, force_scale, units)) where the caller has it."""
     robot.check()
     units = Scale.of(robot) if units is None else units
-    r = ScaledRobot.of(robot, force_scale, units)
+    r = ScaledRobot.of(robot, force_scale, units) if scaled is None else scaled
     m_b, m_l, l_acc, radius, force = r.body_mass, r.leg_mass, r.stroke, r.radius, r.force
     length = robot.leg_length / units.length  # the leg, in these units (1 when scaled)
     gravity = robot.gravity / (units.length / units.time ** 2)
