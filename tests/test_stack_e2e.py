@@ -524,25 +524,40 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client,
         children = subprocess.run(["pgrep", "-P", str(up.pid)], capture_output=True,
                                   text=True).stdout.split()
         assert len(children) == 4, children  # design, sim, monitor and sweep node processes
-        for line in up.stdout:  # until the recorder has matched the nodes' publishers
-            if "recording into" in line:
+        # until it says it is up: the recorder has matched the nodes' publishers ("recording
+        # into", said first) and jumpctl's daemon serves
+        said_first = []
+        for line in up.stdout:
+            said_first.append(line)
+            if "jump stack up" in line:
                 break
+        assert any("recording into" in line for line in said_first), said_first
         d = design(stack_client)
         assert stack_client.simulate(d, SimSettings()).success
         assert stack_client.verdict(d.design_id) is not None
+        # jumpctl jump is answered by jumpctl up's daemon, the same report as its own client's
+        served = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.1",
+                             "--mass-rate", "1.9", "--json")
+        assert served.returncode == 0, served.stderr
+        served = json.loads(served.stdout)
+        assert served["verdict"]["h_max_rel_error"] == pytest.approx(
+            stack_client.verdict(d.design_id).h_max_rel_error, abs=1e-12)
         time.sleep(1.5)  # the verdict's /diagnostics status and a summary reach the recorder
         up.send_signal(signal.SIGINT)
         assert up.wait(timeout=15.0) == 0
         for pid in children:
             with pytest.raises(ProcessLookupError):
                 os.kill(int(pid), 0)
-        # the stack's recording of the run: its design, result, trajectory and verdict
-        assert "recorded" in up.stderr.read()
+        said = up.stderr.read()
+        assert f"jumpctl daemon: jump of design {served['design']['design_id']}, exit 0" in said
+        # the stack's recording of the runs: their designs, results, trajectories and verdicts
+        assert "recorded" in said
         recorded: dict[str, list] = {}
         for message in read_ros2_messages(str(bag / "stack.mcap")):
             recorded.setdefault(message.channel.topic, []).append(message.ros_msg)
+        ids = [d.design_id, served["design"]["design_id"]]
         for topic in ("/jump/design", "/jump/result", "/jump/trajectory", "/jump/verdict"):
-            assert [m.design_id for m in recorded.get(topic, [])] == [d.design_id], (
+            assert [m.design_id for m in recorded.get(topic, [])] == ids, (
                 topic, {t: len(m) for t, m in recorded.items()})
         assert any(s.name == "monitor_node: summary" for a in recorded["/diagnostics"]
                    for s in a.status)
@@ -550,6 +565,30 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client,
         if up.poll() is None:
             os.killpg(up.pid, signal.SIGKILL)
             up.wait()
+
+
+def test_jumpctl_discovers_a_stack_that_has_no_daemon_past_a_stale_socket(start_stack,
+                                                                          stack_client):
+    # a stack started without jumpctl up (as ros2 launch starts one) has no daemon; the socket
+    # file of one that was killed is left behind: jumpctl discovers the stack itself
+    import socket
+
+    from jump_sim_pkg.daemon import socket_path
+
+    start_stack()
+    assert stack_client.stack_ready(READY)
+    stale = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    stale.bind(socket_path("/"))
+    stale.close()  # the file stays, nobody listens
+    try:
+        run = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.1", "--mass-rate",
+                          "1.9", "--json")
+        assert run.returncode == 0, run.stderr
+        report = json.loads(run.stdout)
+        assert report["verdict"]["passed"] is True
+        assert stack_client.verdict(report["design"]["design_id"]) is not None  # this stack's
+    finally:
+        os.unlink(socket_path("/"))
 
 
 def test_the_robot_is_described_and_drawn_for_rviz_on_the_sim_clock(start_stack, stack_client):
@@ -631,6 +670,23 @@ def test_every_node_reports_its_status_every_second(start_stack, stack_client):
     assert (sim["runs"], sim["OK"], sim["queued"]) == ("1", "1", "0")
     assert float(sim["sim_clock"]) > 0.3  # the 0.1 m jump's sim time has passed on it
     assert values("sweep_node: sweeps")["sweeps"] == "0"
+
+
+def test_under_sim_time_a_design_is_stamped_at_the_start_of_the_run_that_follows(start_stack,
+                                                                                stack_client):
+    # /clock stops at a run's end, where the next run starts: a design node on sim time
+    # stamps a design asked for between two runs at the next run's start
+    start_stack(params={"design_node": {"use_sim_time": True}})
+    assert stack_client.stack_ready(READY)
+    first = design(stack_client)
+    ran = stack_client.simulate(first, SimSettings())
+    assert ran.success
+    time.sleep(0.5)  # the last /clock reaches the design node
+    second = design(stack_client, l=0.2)
+    answer = stack_client.simulate(second, SimSettings(), include_trajectory=True)
+    assert answer.success
+    assert second.stamp == ran.result.header.stamp  # the first run's end on the sim clock
+    assert second.stamp == answer.trajectory.start  # the second run's start
 
 
 def test_the_monitor_s_summary_goes_on_under_sim_time_with_no_clock(start_stack, stack_client):

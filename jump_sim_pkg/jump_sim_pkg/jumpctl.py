@@ -26,6 +26,7 @@ import argparse
 import contextlib
 import json
 import math
+import os
 import subprocess
 import sys
 import time
@@ -305,8 +306,18 @@ def _say_recorded(recorder) -> None:
           file=sys.stderr)
 
 
-def cmd_jump(args) -> int:
+def _jump_here(args, namespace: str) -> tuple[int, dict]:
+    """The jump through a client of this process: the stack it discovers, or one it starts."""
     from jump_sim_pkg.client import StackClient
+    with StackClient("jumpctl_jump", namespace=namespace) as client:
+        with stack_for_call(client, ("design_node", "sim_node", "monitor_node"),
+                            client.stack_ready):
+            if args.record:
+                return _recorded(client, args)
+            return run_jump_call(client, args)
+
+
+def cmd_jump(args) -> int:
     if args.force_scale is not None and not (math.isfinite(args.force_scale)
                                              and args.force_scale > 0.0):
         raise Refused(f"--force-scale: must be a finite number > 0, got {args.force_scale!r}")
@@ -318,13 +329,20 @@ def cmd_jump(args) -> int:
     _check_out_file(args.trajectory, ".csv", "--trajectory")
     _check_record(args.record)
     namespace = _namespace(args)
-    with StackClient("jumpctl_jump", namespace=namespace) as client:
-        with stack_for_call(client, ("design_node", "sim_node", "monitor_node"),
-                            client.stack_ready):
-            if args.record:
-                status, report = _recorded(client, args)
-            else:
-                status, report = run_jump_call(client, args)
+    answer = None
+    # --record and --trajectory need a client of this process; JUMPCTL_NO_DAEMON=1 asks for one
+    if not (args.record or args.trajectory or os.environ.get("JUMPCTL_NO_DAEMON") == "1"):
+        from jump_sim_pkg import daemon
+        portable = {key: value for key, value in vars(args).items() if key != "func"}
+        answer = daemon.call(namespace, {"command": "jump", "args": portable})
+    if answer is not None:  # `jumpctl up`'s daemon ran it
+        if "refused" in answer:
+            raise Refused(answer["refused"])
+        if "error" in answer:
+            raise RuntimeError(answer["error"])
+        status, report = answer["exit"], answer["report"]
+    else:
+        status, report = _jump_here(args, namespace)
     print(json.dumps(report, indent=2) if args.json else jump_table(report))
     if args.render and report["sim"]["status"] != JumpResult.STATUS_OK:
         print(f"jumpctl: nothing rendered: the jump did not complete "

@@ -147,6 +147,16 @@ class _LiveStreams:
             held.clear()
         self._messages_held = 0
 
+    def end(self, sim_clock: float) -> None:
+        """The run is over: every message held goes out, and /clock says the sim clock at the
+        run's end [s], where it stays until the next run, so that a node on sim time stamps
+        what it does meanwhile (a design for the next run) at that run's start."""
+        self.flush()
+        end = convert.stamp(sim_clock)
+        if end != self._clock_msg.clock and self._pubs[0].get_subscription_count() > 0:
+            self._clock_msg.clock = end
+            self._pubs[0].publish(self._clock_msg)
+
     def _clock(self, _sample: Sample, stamp) -> Clock:
         self._clock_msg.clock = stamp
         return self._clock_msg
@@ -358,8 +368,8 @@ class SimNode(Node):
                 context=self.context)
 
         outcome = run_jump(robot, config, on_sample, on_phase, stop)
-        streams.flush()
         self._sim_clock = offset + outcome.sim_time
+        streams.end(self._sim_clock)
         end = convert.stamp(self._sim_clock)  # the run's end, on the sim clock
         trajectory = convert.trajectory_msg(rows, design_id, convert.stamp(offset), end,
                                             config.sample_period)

@@ -289,6 +289,7 @@ def run_foreground(auto: bool, params: dict[str, dict], namespace: str = "",
         params.setdefault("monitor_node", {})["expect_every_design"] = True
     stack = Stack(params=params, namespace=namespace)
     recording = contextlib.ExitStack()
+    daemon = None
     try:
         stack.start()
         failed = _wait_until_up(stack)
@@ -298,6 +299,11 @@ def run_foreground(auto: bool, params: dict[str, dict], namespace: str = "",
             return 2
         if record:
             recording.enter_context(_recording(record, stack.namespace))
+        from jump_sim_pkg.daemon import Daemon
+        daemon = Daemon(stack.namespace)
+        if not daemon.start():
+            print("jump stack: jumpctl's daemon did not start (its client did not see the "
+                  "stack); jumpctl calls discover the stack themselves", file=sys.stderr)
         where = f" in {stack.namespace}" if stack.namespace != "/" else ""
         print(f"jump stack up{where}: {', '.join(stack.nodes)}"
               f"{' (auto: every design is simulated)' if auto else ''}; Ctrl-C stops it",
@@ -311,6 +317,8 @@ def run_foreground(auto: bool, params: dict[str, dict], namespace: str = "",
     except KeyboardInterrupt:
         return 0
     finally:
+        if daemon is not None:
+            daemon.close()
         recording.close()  # the bag is finished before the nodes go
         stack.stop()
 
