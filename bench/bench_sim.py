@@ -25,7 +25,7 @@ import time
 import mujoco
 
 from common import robot_of  # (and the domain and discovery range)
-from jump_design_pkg import model
+from jump_design_pkg import model, wire
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import JumpResult, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
@@ -105,7 +105,7 @@ def jumpctl_latency() -> None:
                               capture_output=True)
         latencies.append(time.perf_counter() - t0)
         assert done.returncode == 0, done.stderr
-    print(f"./jumpctl jump with the stack up:  median {statistics.median(latencies):.2f} s"
+    print(f"./jumpctl jump with a stack up that has no daemon (its own discovery):  median {statistics.median(latencies):.2f} s"
           f" (min {min(latencies):.2f} s) over {REPEAT}")
 
 
@@ -145,7 +145,7 @@ def main() -> None:
     print(f"one jump at l = 1 m, Table II design; best of {REPEAT} in turns with a bare "
           f"Python loop of mj_step over the same steps")
     core_runs()
-    every = ("/jump/state", "/joint_states", "/clock", "/jump/trajectory")
+    every = (wire.STATE_TOPIC, wire.JOINT_STATES_TOPIC, wire.CLOCK_TOPIC, wire.TRAJECTORY_TOPIC)
     for label, params, read in (
             ("sim node, defaults, nobody subscribed:", {}, ()),
             ("  the same, each stream read:", {}, every),

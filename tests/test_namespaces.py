@@ -49,8 +49,10 @@ def test_two_stacks_in_two_namespaces_answer_each_its_own(start_stack):
         assert heard["root"] == []  # nothing of either stack in the root namespace
         assert left.verdict(right_id, timeout_sec=0.5) is None
         assert right.verdict(design.design.design_id, timeout_sec=0.5) is None
-        # the graph shows each node in its namespace
-        nodes = set(left.node.get_node_names_and_namespaces())
+        # the graph shows each node in its namespace, jumpctl having started none
+        graph = left.node.get_node_names_and_namespaces()
+        assert graph.count(("sim_node", "/right")) == 1, graph
+        nodes = set(graph)
         assert {("sim_node", "/left"), ("sim_node", "/right"), ("monitor_node", "/left"),
                 ("monitor_node", "/right")} <= nodes
     # a second stack in a namespace that has one is refused, naming what runs there

@@ -434,9 +434,11 @@ def test_jumpctl_jump_exit_codes_json_and_render(start_stack, stack_client, tmp_
     refused = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.1",
                           "--render", str(tmp_path / "jump.avi"))
     assert refused.returncode == 2 and ".gif" in refused.stderr and ".mp4" in refused.stderr
-    refused = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "1",
-                          "--render", str(tmp_path / "jump.mp4"), "--slow-motion", "1000")
-    assert refused.returncode == 2 and "--slow-motion" in refused.stderr  # 3000 frames at most
+    # a video over its frame budget (3000) is known only after the run: the jump's exit stands
+    too_long = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "1", "--mass-rate",
+                           "1.9", "--render", str(tmp_path / "jump.mp4"), "--slow-motion", "1000")
+    assert too_long.returncode == 0 and "nothing rendered" in too_long.stderr
+    assert "--slow-motion" in too_long.stderr and not (tmp_path / "jump.mp4").exists()
 
 
 def test_a_leg_that_buckles_in_the_push_leads_the_verdict_and_fails_strict(start_stack,
@@ -508,11 +510,15 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client,
     params.write_text("monitor_node:\n  ros__parameters:\n    landing_load_tolerance: 0.03\n"
                       "    h_max_tolerance: 0.02\n")
     bag = tmp_path / "stack"
+    # its stderr, which the nodes share, into a file: a pipe nobody reads could fill and block
+    said = open(tmp_path / "up.err", "w+")
     up = subprocess.Popen([str(root / "jumpctl"), "up", "--params-file", str(params),
                            "--param", "monitor_node:h_max_tolerance=0.01",
                            "--record", str(bag) + ".mcap"],
-                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                          stdout=subprocess.PIPE, stderr=said, text=True,
                           start_new_session=True)
+    watchdog = threading.Timer(60.0, lambda: os.killpg(up.pid, signal.SIGKILL))
+    watchdog.start()  # a stack that never says it is up ends the wait below, not the run
     try:
         assert stack_client.stack_ready(READY), "jumpctl up did not bring the stack up"
         getter = stack_client.node.create_client(GetParameters, "/monitor_node/get_parameters")
@@ -548,7 +554,8 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client,
         for pid in children:
             with pytest.raises(ProcessLookupError):
                 os.kill(int(pid), 0)
-        said = up.stderr.read()
+        said.seek(0)
+        said = said.read()
         assert f"jumpctl daemon: jump of design {served['design']['design_id']}, exit 0" in said
         # the stack's recording of the runs: their designs, results, trajectories and verdicts
         assert "recorded" in said
@@ -562,6 +569,7 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client,
         assert any(s.name == "monitor_node: summary" for a in recorded["/diagnostics"]
                    for s in a.status)
     finally:
+        watchdog.cancel()
         if up.poll() is None:
             os.killpg(up.pid, signal.SIGKILL)
             up.wait()
@@ -678,15 +686,19 @@ def test_under_sim_time_a_design_is_stamped_at_the_start_of_the_run_that_follows
     # stamps a design asked for between two runs at the next run's start
     start_stack(params={"design_node": {"use_sim_time": True}})
     assert stack_client.stack_ready(READY)
-    first = design(stack_client)
-    ran = stack_client.simulate(first, SimSettings())
-    assert ran.success
-    time.sleep(0.5)  # the last /clock reaches the design node
-    second = design(stack_client, l=0.2)
-    answer = stack_client.simulate(second, SimSettings(), include_trajectory=True)
-    assert answer.success
-    assert second.stamp == ran.result.header.stamp  # the first run's end on the sim clock
-    assert second.stamp == answer.trajectory.start  # the second run's start
+    # until the design node hears /clock (its subscription and the sim node's publisher
+    # discover each other on their own time): before that its clock reads 0
+    ran = stack_client.simulate(design(stack_client), SimSettings())
+    for _ in range(5):
+        assert ran.success
+        time.sleep(0.5)  # the last /clock reaches the design node
+        second = design(stack_client, l=0.2)
+        answer = stack_client.simulate(second, SimSettings(), include_trajectory=True)
+        if second.stamp.sec or second.stamp.nanosec:
+            break
+        ran = answer
+    assert second.stamp == ran.result.header.stamp  # the run before's end on the sim clock
+    assert second.stamp == answer.trajectory.start  # its own run's start
 
 
 def test_the_monitor_s_summary_goes_on_under_sim_time_with_no_clock(start_stack, stack_client):

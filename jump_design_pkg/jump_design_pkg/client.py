@@ -132,8 +132,9 @@ class DesignClient(RosClient):
     """
 
     def __init__(self, name: str = "design_client", background: bool = False,
-                 service: str = DESIGN_SERVICE, namespace: str = "") -> None:
-        super().__init__(name, background, namespace=namespace)
+                 service: str = DESIGN_SERVICE, namespace: str = "",
+                 handle_signals: bool = True) -> None:
+        super().__init__(name, background, handle_signals=handle_signals, namespace=namespace)
         self._client = self.node.create_client(ComputeDesign, service)
 
     def wait_for_service(self, timeout_sec: float) -> bool:

@@ -1,7 +1,7 @@
 """Each node's own status on /diagnostics every second, jump or no jump, as ROS's
-diagnostic_updater publishes one: a DiagnosticStatus named "<node name>: <task>", its
-hardware_id the node's fully qualified name, so that an aggregator shows every node of the
-stack, and a node that stopped goes STALE there."""
+diagnostic_updater publishes one: a DiagnosticStatus named "<node name>: <task>" (the name
+under its namespace, if any), its hardware_id the node's fully qualified name, so that an
+aggregator shows every node of the stack, and a node that stopped goes STALE there."""
 
 from __future__ import annotations
 
@@ -25,10 +25,16 @@ def status_publisher(node: Node):
     return node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, DIAGNOSTICS_QOS)
 
 
+def status_prefix(node: Node) -> str:
+    """A status name's node part: its name, under its namespace if not the root (two stacks
+    in two namespaces share /diagnostics): `monitor_node`, `left/monitor_node`."""
+    return node.get_fully_qualified_name().lstrip("/")
+
+
 def publish_status(node: Node, publisher, task: str, report: Report) -> None:
     """Publish the node's `task` status now, from report()."""
     level, message, values = report()
-    status = DiagnosticStatus(level=level, name=f"{node.get_name()}: {task}", message=message,
+    status = DiagnosticStatus(level=level, name=f"{status_prefix(node)}: {task}", message=message,
                               hardware_id=node.get_fully_qualified_name(),
                               values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])
     array = DiagnosticArray(status=[status])

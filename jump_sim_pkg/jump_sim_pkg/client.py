@@ -50,14 +50,19 @@ class _SerialActionClient(ActionClient):
 # the action server may be missing from the graph before the goal is given up [s].
 WATCH_PERIOD = 0.25  # [s]
 SERVER_GONE_AFTER = 3.0  # [s]
+# Verdicts a client remembers, the oldest forgotten first: every one on the topic arrives,
+# a sweep's rows and auto mode's designs too.
+KEPT_VERDICTS = 10000  # [verdicts]
 
 
 class StackClient(DesignClient):
     """Design service, SimulateJump action and the verdict topic, in one client node."""
 
-    def __init__(self, name: str = "jump_client", namespace: str = "") -> None:
+    def __init__(self, name: str = "jump_client", namespace: str = "",
+                 handle_signals: bool = True) -> None:
         # background: verdicts arrive while nobody waits
-        super().__init__(name, background=True, namespace=namespace)
+        super().__init__(name, background=True, namespace=namespace,
+                         handle_signals=handle_signals)
         self._action = _SerialActionClient(self.node, SimulateJump, SIMULATE_ACTION,
                                            **ACTION_QOS)
         self._verdicts: dict[str, JumpVerdict] = {}
@@ -70,7 +75,10 @@ class StackClient(DesignClient):
 
     def _on_verdict(self, verdict: JumpVerdict) -> None:
         with self._verdict_arrived:
-            self._verdicts[verdict.design_id] = verdict
+            self._verdicts.pop(verdict.design_id, None)
+            self._verdicts[verdict.design_id] = verdict  # the newest last
+            while len(self._verdicts) > KEPT_VERDICTS:  # a long-lived client (jumpctl's daemon)
+                self._verdicts.pop(next(iter(self._verdicts)))
             self._verdict_arrived.notify_all()
 
     def stack_ready(self, timeout_sec: float) -> bool:
@@ -146,11 +154,8 @@ class StackClient(DesignClient):
         row's progress. None when no sweep node accepted it, no result came in time, or the
         sweep node has left the graph for SERVER_GONE_AFTER (last_failure says which)."""
         self.last_failure = ""
-        if self._sweep is None:
-            self._sweep = _SerialActionClient(self.node, SimulateSweep, SWEEP_ACTION,
-                                              **ACTION_QOS)
-            if not poll_until(self._sweep.server_is_ready, 10.0, self.context):
-                return None
+        if not poll_until(self._sweep_client().server_is_ready, 10.0, self.context):
+            return None
         callback = (lambda msg: on_feedback(msg.feedback)) if on_feedback else None
         goal_future = self._sweep.send_goal_async(goal, feedback_callback=callback)
         if not self.wait(goal_future, 10.0) or not goal_future.result().accepted:
@@ -159,13 +164,17 @@ class StackClient(DesignClient):
         return self._await_result(self.last_sweep_goal, self._sweep, "the sweep node",
                                   timeout_sec)
 
-    def sweep_ready(self, timeout_sec: float) -> bool:
-        """True once a sweep node and a monitor are both there (one deadline)."""
-        deadline = time.monotonic() + timeout_sec
+    def _sweep_client(self) -> ActionClient:
+        """The SimulateSweep action client, made on first use."""
         if self._sweep is None:
             self._sweep = _SerialActionClient(self.node, SimulateSweep, SWEEP_ACTION,
                                               **ACTION_QOS)
-        return (poll_until(self._sweep.server_is_ready, timeout_sec, self.context)
+        return self._sweep
+
+    def sweep_ready(self, timeout_sec: float) -> bool:
+        """True once a sweep node and a monitor are both there (one deadline)."""
+        deadline = time.monotonic() + timeout_sec
+        return (poll_until(self._sweep_client().server_is_ready, timeout_sec, self.context)
                 and self.wait_for_monitor(max(0.0, deadline - time.monotonic())))
 
     def verdict(self, design_id: str, timeout_sec: float = 10.0) -> Optional[JumpVerdict]:

@@ -12,6 +12,8 @@ import json
 import os
 import socket
 import socketserver
+import stat
+import struct
 import sys
 import tempfile
 import threading
@@ -20,33 +22,73 @@ from typing import Optional
 # How long a client waits to connect to a daemon that has a socket file [s]: a live daemon
 # accepts at once; a stale file (a daemon killed) is refused at once too.
 CONNECT_TIMEOUT = 1.0  # [s]
+# How long a client waits for an answer [s]: the jump's own bound (StackClient.simulate,
+# 600 s) and the verdict's, with room.
+ANSWER_TIMEOUT = 660.0  # [s]
+REQUEST_TIMEOUT = 5.0  # [s] the daemon waits this long for a connection's request line
 READY_TIMEOUT = 30.0  # [s] for the daemon's client to discover the stack it serves
 
 
-def socket_path(namespace: str) -> str:
-    """The socket of the daemon of the stack in this ROS domain and `namespace`, this user's:
-    in $XDG_RUNTIME_DIR (private to the user) where set, else the temporary folder."""
+def _private_folder() -> Optional[str]:
+    """This user's folder for the sockets, made if need be: $XDG_RUNTIME_DIR/jump-stack or
+    TMPDIR/jump-stack-UID, mode 0700. None where it is not this user's alone: another user
+    could then answer in the daemon's place."""
+    base = os.environ.get("XDG_RUNTIME_DIR")
+    folder = (os.path.join(base, "jump-stack") if base
+              else os.path.join(tempfile.gettempdir(), f"jump-stack-{os.getuid()}"))
+    try:
+        os.makedirs(folder, mode=0o700, exist_ok=True)
+        info = os.lstat(folder)
+    except OSError:
+        return None
+    if (not stat.S_ISDIR(info.st_mode) or info.st_uid != os.getuid()
+            or info.st_mode & 0o077):
+        return None
+    return folder
+
+
+def socket_path(namespace: str) -> Optional[str]:
+    """The socket of the daemon of the stack in this ROS domain and `namespace`, in this
+    user's private folder (None where there is none). Namespace characters are letters,
+    digits, _ and /: `%` for `/` keeps every namespace's name its own."""
+    folder = _private_folder()
+    if folder is None:
+        return None
     domain = os.environ.get("ROS_DOMAIN_ID") or "0"
-    name = namespace.strip("/").replace("/", ".") or "root"
-    folder = os.environ.get("XDG_RUNTIME_DIR") or tempfile.gettempdir()
-    return os.path.join(folder, f"jump-stack-{os.getuid()}-{domain}-{name}.sock")
+    return os.path.join(folder, f"{domain}{namespace.rstrip('/').replace('/', '%')}.sock")
+
+
+def _same_user(conn: socket.socket) -> bool:
+    """Whether the process at the other end of a Unix socket is this user's (SO_PEERCRED)."""
+    pid, uid, gid = struct.unpack("3i", conn.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED,
+                                                        struct.calcsize("3i")))
+    return uid == os.getuid()
 
 
 def call(namespace: str, request: dict) -> Optional[dict]:
-    """The daemon's answer to `request`, or None where no daemon answers for this stack."""
+    """The daemon's answer to `request`, or None where no daemon of this user answers for this
+    stack (no socket, a stale one, a path too long, a folder not private)."""
     path = socket_path(namespace)
+    if path is None:
+        return None
     conn = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     conn.settimeout(CONNECT_TIMEOUT)
     try:
         conn.connect(path)
-    except (FileNotFoundError, ConnectionRefusedError, socket.timeout):
+        if not _same_user(conn):
+            conn.close()
+            return None
+    except OSError:  # none there, a stale file, a timeout, a path too long for AF_UNIX
         conn.close()
         return None
     with conn:
-        conn.settimeout(None)  # a jump takes as long as it takes; the daemon bounds it
-        conn.sendall(json.dumps(request).encode() + b"\n")
-        with conn.makefile("rb") as answer:
-            line = answer.readline()
+        conn.settimeout(ANSWER_TIMEOUT)
+        try:
+            conn.sendall(json.dumps(request).encode() + b"\n")
+            with conn.makefile("rb") as answer:
+                line = answer.readline()
+        except OSError as error:
+            raise RuntimeError(f"the stack's jumpctl daemon ({path}): {error}") from None
     if not line:
         raise RuntimeError(f"the stack's jumpctl daemon ({path}) closed the connection "
                            "without an answer")
@@ -60,38 +102,56 @@ class Daemon:
     def __init__(self, namespace: str) -> None:
         from jump_sim_pkg.client import StackClient
         self.path = socket_path(namespace)
-        self._client = StackClient("jumpctl_daemon", namespace=namespace)
+        # signals stay the launcher's: a Ctrl-C stops the stack, which closes the daemon
+        self._client = StackClient("jumpctl_daemon", namespace=namespace, handle_signals=False)
         self._one_at_a_time = threading.Lock()
         self._server: Optional[socketserver.UnixStreamServer] = None
         self._thread: Optional[threading.Thread] = None
         self._namespace = namespace
 
-    def start(self) -> bool:
-        """Open the socket once the client sees the stack; False (and nothing served) where
-        it does not within READY_TIMEOUT or another daemon answers on the socket already."""
+    def start(self) -> str:
+        """Open the socket once the client sees the stack; "" when it serves, else why not
+        (nothing is served then, and jumpctl discovers the stack itself)."""
+        if self.path is None:
+            return "no private folder for its socket"
         if not self._client.stack_ready(READY_TIMEOUT):
-            return False
-        if os.path.exists(self.path):
-            if call(self._namespace, {"command": "ping"}) is not None:
-                return False  # a live daemon there: it serves its own stack
-            os.unlink(self.path)  # left by a daemon that was killed
-        daemon = self
+            return f"its client did not see the stack within {READY_TIMEOUT:g} s"
+        try:
+            if os.path.exists(self.path):
+                if call(self._namespace, {"command": "ping"}) is not None:
+                    return f"another daemon answers on {self.path}"
+                os.unlink(self.path)  # left by a daemon that was killed
+            daemon = self
 
-        class Handler(socketserver.StreamRequestHandler):
-            def handle(self) -> None:
-                try:
-                    request = json.loads(self.rfile.readline())
-                except ValueError:
-                    return
-                answer = daemon.answer(request)
-                self.wfile.write(json.dumps(answer).encode() + b"\n")
+            class Handler(socketserver.StreamRequestHandler):
+                def handle(self) -> None:
+                    if not _same_user(self.connection):
+                        return
+                    self.connection.settimeout(REQUEST_TIMEOUT)
+                    try:
+                        request = json.loads(self.rfile.readline())
+                    except (OSError, ValueError):
+                        return
+                    self.connection.settimeout(None)
+                    answer = (daemon.answer(request) if isinstance(request, dict)
+                              else {"error": "jumpctl daemon: a request is a JSON object"})
+                    self.wfile.write(json.dumps(answer).encode() + b"\n")
 
-        self._server = socketserver.ThreadingUnixStreamServer(self.path, Handler)
-        os.chmod(self.path, 0o600)
+            class Server(socketserver.ThreadingUnixStreamServer):
+                daemon_threads = True  # close() does not wait for a caller's connection
+                block_on_close = False
+
+            old_mask = os.umask(0o177)  # the socket is 0600 from the start
+            try:
+                self._server = Server(self.path, Handler)
+            finally:
+                os.umask(old_mask)
+        except OSError as error:  # a path too long for AF_UNIX, say
+            return f"its socket {self.path}: {error}"
         self._thread = threading.Thread(target=self._server.serve_forever,
                                         name="jumpctl_daemon", daemon=True)
         self._thread.start()
-        return True
+        return ""
 
     def answer(self, request: dict) -> dict:
         """A request's answer: {"exit", "report"}, {"refused"} or {"error"}."""

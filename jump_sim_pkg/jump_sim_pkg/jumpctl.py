@@ -286,6 +286,11 @@ RECORD_TAIL = 1.2  # [s]
 # What a sweep through the stack publishes on: its rows' designs and results (the sweep node),
 # their verdicts and every node's status (the monitor).
 SWEEP_PUBLISHES = ("jump/design", "jump/result", "jump/verdict", "/diagnostics")
+JUMP_NODES = ("design_node", "sim_node", "monitor_node")  # what a jump goes through
+SWEEP_NODES = ("monitor_node", "sweep_node")  # and a sweep through the stack
+# A recording waits this long to hear each node's status (one a second) before the work
+# starts, so that the nodes' publishers have matched it [s].
+MATCH_HEARD = 5.0  # [s]
 
 
 def _recorded(client, args) -> tuple[int, dict]:
@@ -293,6 +298,8 @@ def _recorded(client, args) -> tuple[int, dict]:
     from jump_sim_pkg.record import Recorder
     with Recorder(client.node, args.record) as recorder:
         recorder.wait_matched()
+        here = client.node.get_namespace().rstrip("/")
+        recorder.wait_heard([f"{here}/{name}" for name in JUMP_NODES], MATCH_HEARD)
         outcome = run_jump_call(client, args)
         time.sleep(RECORD_TAIL)
     _say_recorded(recorder)
@@ -300,18 +307,14 @@ def _recorded(client, args) -> tuple[int, dict]:
 
 
 def _say_recorded(recorder) -> None:
-    counts = {topic: n for topic, n in recorder.counts.items() if n}
-    print(f"recorded {sum(counts.values())} messages on {len(counts)} topics into "
-          f"{recorder.folder} (a rosbag2 bag, MCAP storage: ros2 bag info {recorder.folder})",
-          file=sys.stderr)
+    print(recorder.summary(), file=sys.stderr)
 
 
 def _jump_here(args, namespace: str) -> tuple[int, dict]:
     """The jump through a client of this process: the stack it discovers, or one it starts."""
     from jump_sim_pkg.client import StackClient
     with StackClient("jumpctl_jump", namespace=namespace) as client:
-        with stack_for_call(client, ("design_node", "sim_node", "monitor_node"),
-                            client.stack_ready):
+        with stack_for_call(client, JUMP_NODES, client.stack_ready):
             if args.record:
                 return _recorded(client, args)
             return run_jump_call(client, args)
@@ -322,10 +325,12 @@ def cmd_jump(args) -> int:
                                              and args.force_scale > 0.0):
         raise Refused(f"--force-scale: must be a finite number > 0, got {args.force_scale!r}")
     if args.render is not None:
-        from jump_sim_pkg.render import SUFFIXES
+        from jump_sim_pkg.render import MAX_SLOW_MOTION, MIN_SLOW_MOTION, SUFFIXES
         _check_out_file(args.render, SUFFIXES, "--render")
-        if not (math.isfinite(args.slow_motion) and 0.01 <= args.slow_motion <= 1000.0):
-            raise Refused(f"--slow-motion: 0.01 to 1000, got {args.slow_motion!r}")
+        if not (math.isfinite(args.slow_motion)
+                and MIN_SLOW_MOTION <= args.slow_motion <= MAX_SLOW_MOTION):
+            raise Refused(f"--slow-motion: {MIN_SLOW_MOTION:g} to {MAX_SLOW_MOTION:g}, got "
+                          f"{args.slow_motion!r}")
     _check_out_file(args.trajectory, ".csv", "--trajectory")
     _check_record(args.record)
     namespace = _namespace(args)
@@ -348,12 +353,12 @@ def cmd_jump(args) -> int:
         print(f"jumpctl: nothing rendered: the jump did not complete "
               f"({report['sim']['message']})", file=sys.stderr)
     elif args.render:
-        from jump_sim_pkg.render import render_jump
+        from jump_sim_pkg.render import VideoTooLong, render_jump
         try:
             render_jump(report, args.render, args.slow_motion)
-        except ValueError as error:  # a video too long for its frame budget
-            raise Refused(str(error)) from None
-        print(f"rendered {args.render}", file=sys.stderr)
+            print(f"rendered {args.render}", file=sys.stderr)
+        except VideoTooLong as error:  # known only once the run's duration is: the jump
+            print(f"jumpctl: nothing rendered: {error}", file=sys.stderr)  # stands, and its exit
     return status
 
 
@@ -500,20 +505,29 @@ def cmd_sweep(args) -> int:
 
 
 def _recorded_sweep(goal, points: list, args) -> list[dict]:
-    """A sweep goal of the grid `points` through the stack's sweep node, judged by its
-    monitor, with everything the stack publishes meanwhile recorded (--record); the rows done
-    as run_sweep gives them."""
+    """A sweep goal of the grid `points` through the stack's sweep node (each row judged
+    there as the monitor judges, with the default tolerances; the stack's monitor judges them
+    too, on /jump/verdict), with everything the stack publishes meanwhile recorded (--record);
+    the rows done as run_sweep gives them. A Ctrl-C cancels the goal."""
     import dataclasses
     from jump_sim_pkg.client import StackClient
-    from jump_sim_pkg.convert import result_to_dict
     from jump_sim_pkg.record import Recorder
-    with StackClient("jumpctl_sweep", namespace=_namespace(args)) as client:
-        with stack_for_call(client, ("monitor_node", "sweep_node"), client.sweep_ready):
+    # signals stay this process's, so that a Ctrl-C can still cancel the goal over ROS
+    with StackClient("jumpctl_sweep", namespace=_namespace(args),
+                     handle_signals=False) as client:
+        with stack_for_call(client, SWEEP_NODES, client.sweep_ready):
             with Recorder(client.node, args.record) as recorder:
                 recorder.wait_matched(published=SWEEP_PUBLISHES)
+                here = client.node.get_namespace().rstrip("/")
+                recorder.wait_heard([f"{here}/{name}" for name in SWEEP_NODES], MATCH_HEARD)
                 with _progress(len(points), "sweep") as bar:
-                    answer = client.sweep(goal, on_feedback=lambda feedback: bar.update(
-                        feedback.rows_done - bar.n))
+                    try:
+                        answer = client.sweep(goal, on_feedback=lambda feedback: bar.update(
+                            feedback.rows_done - bar.n))
+                    except KeyboardInterrupt:
+                        if client.last_sweep_goal is not None:
+                            client.wait(client.last_sweep_goal.cancel_goal_async(), 5.0)
+                        raise
                 if answer is None:
                     raise RuntimeError(f"no sweep result: {client.last_failure or 'refused'}")
                 if not answer.success and not answer.results:
@@ -524,8 +538,7 @@ def _recorded_sweep(goal, points: list, args) -> list[dict]:
         return dataclasses.asdict(points[int(design_id.rsplit("-", 1)[1])])
 
     return [{"point": point(result.design_id),
-             "design": design_convert.design_msg_to_dict(result.design),
-             "sim": result_to_dict(result), "verdict": _verdict_dict(verdict)}
+             **jump_report(design_convert.design_msg_to_dict(result.design), result, verdict)}
             for result, verdict in zip(answer.results, answer.verdicts)]
 
 
@@ -695,9 +708,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--figure", type=int, choices=[5, 8], default=None,
                    help="the paper's Fig. 5 or Fig. 8 by simulation (PNG into --out DIR)")
     p.add_argument("--record", metavar="BAG[.mcap]",
-                   help="run the grid through the stack's sweep node (its monitor judges "
-                        "each row) and record everything the stack publishes meanwhile into "
-                        "a new rosbag2 bag folder BAG (MCAP storage)")
+                   help="run the grid through the stack's sweep node (the stack's monitor "
+                        "judges each row too, on /jump/verdict) and record everything the "
+                        "stack publishes meanwhile into a new rosbag2 bag folder BAG (MCAP "
+                        "storage)")
     namespace_arg(p)
     p.set_defaults(func=cmd_sweep)
 

@@ -156,7 +156,8 @@ class MonitorNode(Node):
             level = DiagnosticStatus.OK
         figures = [KeyValue(key=key, value=f"{value:.9g}" if isinstance(value, float) else str(value))
                    for key, value in values.items() if key != "reason"]
-        status = DiagnosticStatus(level=level, name="jump_monitor: jump vs prediction",
+        status = DiagnosticStatus(level=level,
+                                  name=f"{diagnostics.status_prefix(self)}: jump vs prediction",
                                   message=verdict.reason, hardware_id=design_id,
                                   values=figures)
         self._diag_pub.publish(DiagnosticArray(header=verdict.header, status=[status]))

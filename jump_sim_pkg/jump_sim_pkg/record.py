@@ -17,6 +17,7 @@ import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -99,6 +100,9 @@ class Recorder:
         self._writer = Writer(self.folder, version=9, storage_plugin=StoragePlugin.MCAP)
         self._writer.open()
         self._start = time.time_ns()  # [ns] messages published before this are history
+        self._heard: set[str] = set()  # nodes whose status it recorded (hardware_id)
+        self._heard_changed = threading.Condition()
+        self._diagnostics = node.resolve_topic_name(wire.DIAGNOSTICS_TOPIC)
         store = _typestore()
         self._subscriptions = []
         for relative, msg_type, qos in TOPICS:
@@ -133,6 +137,27 @@ class Recorder:
                 return
             self._writer.write(connection, time.time_ns(), data)
             self.counts[connection.topic] += 1
+        if connection.topic == self._diagnostics:
+            statuses = deserialize_message(data, DiagnosticArray).status
+            with self._heard_changed:
+                self._heard.update(status.hardware_id for status in statuses)
+                self._heard_changed.notify_all()
+
+    def wait_heard(self, nodes, timeout_sec: float) -> bool:
+        """Until a status of each of `nodes` (fully qualified names) has reached the recording:
+        every node of the stack publishes one a second, so its publishers have matched this
+        recorder by then (a subscription matches a publisher before that publisher matches
+        it, and a message sent in between would miss the bag). False if timeout_sec passed."""
+        deadline = time.monotonic() + timeout_sec
+        with self._heard_changed:
+            return self._heard_changed.wait_for(lambda: set(nodes) <= self._heard,
+                                                max(0.0, deadline - time.monotonic()))
+
+    def summary(self) -> str:
+        """What it recorded, in one line."""
+        counts = {topic: n for topic, n in self.counts.items() if n}
+        return (f"recorded {sum(counts.values())} messages on {len(counts)} topics into "
+                f"{self.folder} (a rosbag2 bag, MCAP storage: ros2 bag info {self.folder})")
 
     def close(self) -> None:
         """Stop recording and finish the bag (its metadata.yaml and the MCAP's summary)."""

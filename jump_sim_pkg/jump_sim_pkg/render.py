@@ -31,6 +31,10 @@ MAX_VIDEO_FRAMES = 3000  # [frames] 100 s of video
 MIN_SLOW_MOTION, MAX_SLOW_MOTION = 0.01, 1000.0  # [-]
 
 
+class VideoTooLong(ValueError):
+    """The video would take more than MAX_VIDEO_FRAMES frames."""
+
+
 def robot_of_report(design: dict) -> RobotSpec:
     return RobotSpec(leg_length=design["l"], stroke=design["l_acc"], leg_diameter=design["d"],
                      body_mass=design["m_b"], leg_mass=design["m_l"], force=design["F"],
@@ -206,7 +210,7 @@ def render_jump(report: dict, path: str,
         frame_period = 1.0 / (VIDEO_FPS * slow_motion)  # [s] of sim time
         count = math.ceil(duration / frame_period) + 1
         if count > MAX_VIDEO_FRAMES:
-            raise ValueError(f"--slow-motion {slow_motion:g}: {duration:.3g} s of sim time "
+            raise VideoTooLong(f"--slow-motion {slow_motion:g}: {duration:.3g} s of sim time "
                              f"would take {count} frames at {VIDEO_FPS} fps; at most "
                              f"{MAX_VIDEO_FRAMES} (a smaller --slow-motion)")
         wanted = [(None, k * frame_period) for k in range(count)]

@@ -74,6 +74,10 @@ class Stack:
                 env=_node_environment(), start_new_session=True)
         return self
 
+    def full_names(self) -> list[str]:
+        """The nodes' fully qualified names: /NS/sim_node, ..."""
+        return [f"{self.namespace.rstrip('/')}/{name}" for name in self.nodes]
+
     def dead(self) -> list[str]:
         """Names of the nodes whose process has ended."""
         return [name for name, proc in self.processes.items() if proc.poll() is not None]
@@ -298,12 +302,13 @@ def run_foreground(auto: bool, params: dict[str, dict], namespace: str = "",
                   f"refused? its message is above); stopping the rest", file=sys.stderr)
             return 2
         if record:
-            recording.enter_context(_recording(record, stack.namespace))
+            recording.enter_context(_recording(record, stack.namespace, stack.full_names()))
         from jump_sim_pkg.daemon import Daemon
         daemon = Daemon(stack.namespace)
-        if not daemon.start():
-            print("jump stack: jumpctl's daemon did not start (its client did not see the "
-                  "stack); jumpctl calls discover the stack themselves", file=sys.stderr)
+        why_not = daemon.start()
+        if why_not:
+            print(f"jump stack: jumpctl's daemon did not start ({why_not}); jumpctl calls "
+                  "discover the stack themselves", file=sys.stderr)
         where = f" in {stack.namespace}" if stack.namespace != "/" else ""
         print(f"jump stack up{where}: {', '.join(stack.nodes)}"
               f"{' (auto: every design is simulated)' if auto else ''}; Ctrl-C stops it",
@@ -324,22 +329,22 @@ def run_foreground(auto: bool, params: dict[str, dict], namespace: str = "",
 
 
 @contextlib.contextmanager
-def _recording(path: str, namespace: str):
-    """A Recorder of the stack in `namespace` on a node of its own, while open; says what it
-    recorded when it closes."""
+def _recording(path: str, namespace: str, nodes):
+    """A Recorder of the stack in `namespace` on a node of its own, while open, from when it
+    has heard every one of `nodes` (fully qualified names); says what it recorded when it
+    closes."""
     from jump_design_pkg.client import RosClient
     from jump_sim_pkg.record import Recorder
     with RosClient("jump_stack_recorder", background=True, handle_signals=False,
                    namespace=namespace) as client:
         with Recorder(client.node, path) as recorder:
-            if not recorder.wait_matched(START_WAIT):
-                print("jump stack: the recorder did not match every node's publishers within "
+            if not (recorder.wait_matched(START_WAIT)
+                    and recorder.wait_heard(nodes, START_WAIT)):
+                print("jump stack: the recorder did not hear from every node within "
                       f"{START_WAIT:g} s; recording what it has", file=sys.stderr)
             print(f"jump stack: recording into {recorder.folder}", flush=True)
             yield recorder
-        counts = {topic: n for topic, n in recorder.counts.items() if n}
-        print(f"jump stack: recorded {sum(counts.values())} messages on {len(counts)} topics "
-              f"into {recorder.folder} (a rosbag2 bag, MCAP storage)", file=sys.stderr)
+        print(f"jump stack: {recorder.summary()}", file=sys.stderr)
 
 
 def main(argv=None) -> int:
