@@ -59,7 +59,7 @@ hash_of() { cat "$@" | sha256sum | cut -c1-16; }
 
 req_hash=$(hash_of requirements.txt scripts/mend_ros_wheels.py)
 if [ "$(cat "$VENV/.jump-stamp" 2>/dev/null)" != "$req_hash" ]; then
-  echo "setup: creating $VENV and installing requirements.txt (about 1 min and 620 MB on first use)" >&2
+  echo "setup: creating $VENV and installing requirements.txt (about 1 min and 760 MB on first use)" >&2
   [ -x "$VENV/bin/python" ] || "$PYTHON" -m venv "$VENV"
   mkdir -p "$ROOT/log"
   if ! "$VENV/bin/python" -m pip install --disable-pip-version-check -r requirements.txt \

@@ -135,7 +135,10 @@ class Daemon:
                     self.connection.settimeout(None)
                     answer = (daemon.answer(request) if isinstance(request, dict)
                               else {"error": "jumpctl daemon: a request is a JSON object"})
-                    self.wfile.write(json.dumps(answer).encode() + b"\n")
+                    try:
+                        self.wfile.write(json.dumps(answer).encode() + b"\n")
+                    except OSError:
+                        pass  # the caller has gone (a Ctrl-C): nobody to answer
 
             class Server(socketserver.ThreadingUnixStreamServer):
                 daemon_threads = True  # close() does not wait for a caller's connection
@@ -160,7 +163,9 @@ class Daemon:
             return {"pong": True}
         if request.get("command") != "jump":
             return {"error": f"jumpctl daemon: unknown command {request.get('command')!r}"}
-        args = argparse.Namespace(**request.get("args", {}))
+        if not isinstance(request.get("args"), dict):
+            return {"error": "jumpctl daemon: a jump request has its args as a JSON object"}
+        args = argparse.Namespace(**request["args"])
         with self._one_at_a_time:
             try:
                 status, report = jumpctl.run_jump_call(self._client, args)

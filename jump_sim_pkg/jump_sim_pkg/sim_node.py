@@ -204,7 +204,7 @@ class SimNode(Node):
             "MuJoCo timestep (Euler) on the ground and at impacts [s]; 0 = chosen from the "
             "robot's time scales", 0.0, 1.0))
         self.declare_parameter("flight_timestep", 0.0, _float_param(
-            "MuJoCo timestep (RK4) in free flight [s]; 0 = sqrt(l/g)/100, at most the publish "
+            "MuJoCo timestep (RK4) in free flight [s]; 0 = sqrt(l/g)/100, at most the sample "
             "period", 0.0, 1.0))
         self.declare_parameter("landing_mode", "brake", ParameterDescriptor(
             description="landing model: brake (stroke as shock absorber, braked at up to F), "

@@ -24,3 +24,11 @@ def test_no_socket_and_no_call_where_the_folder_is_not_private(tmp_path, monkeyp
 
 def test_no_daemon_answers_where_no_socket_is():
     assert daemon.call("/nobody_serves_this_namespace", {"command": "ping"}) is None
+
+
+def test_a_request_the_daemon_cannot_read_gets_an_error_not_a_crash():
+    # answer() before any stack is involved: the checks come first
+    serving = daemon.Daemon.__new__(daemon.Daemon)  # no client: these answers need none
+    assert serving.answer({"command": "ping"}) == {"pong": True}
+    assert "unknown command" in serving.answer({"command": "fly"})["error"]
+    assert "args" in serving.answer({"command": "jump", "args": [1, 2]})["error"]
