@@ -188,7 +188,7 @@ def test_a_python_subscriber_gets_every_sample_of_every_jump_of_a_burst(start_st
 
 
 def test_a_stream_subscribed_during_a_run_is_published_from_then_on(start_stack, stack_client):
-    # A stream with no reader is not published (sim_node._Grid); a reader that
+    # A stream with no reader is not published (sim_node._Stream); a reader that
     # comes during a run must start receiving within that run.
     start_stack(params={"sim_node": {"real_time_factor": 0.5}})  # a 1 m jump takes 3 s
     assert stack_client.stack_ready(READY)

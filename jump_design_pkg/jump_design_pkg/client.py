@@ -65,6 +65,11 @@ def full_namespace(namespace: str) -> str:
     return full
 
 
+def full_names(namespace: str, nodes) -> list[str]:
+    """The fully qualified names of `nodes` in `namespace`: /sim_node, /left/sim_node, ..."""
+    return [f"{namespace.rstrip('/')}/{name}" for name in nodes]
+
+
 class RosClient:
     """A node in its own context, in `namespace` (where the stack's relative names resolve);
     close() destroys everything it made."""

@@ -288,18 +288,18 @@ RECORD_TAIL = 1.2  # [s]
 SWEEP_PUBLISHES = ("jump/design", "jump/result", "jump/verdict", "/diagnostics")
 JUMP_NODES = ("design_node", "sim_node", "monitor_node")  # what a jump goes through
 SWEEP_NODES = ("monitor_node", "sweep_node")  # and a sweep through the stack
-# A recording waits this long to hear each node's status (one a second) before the work
-# starts, so that the nodes' publishers have matched it [s].
-MATCH_HEARD = 5.0  # [s]
+# A recording waits at most this long, before the work starts, to match the nodes'
+# publishers (3 s) and hear each node's status (one a second), so that what they publish is
+# in it.
+RECORD_WAIT = 8.0  # [s]
 
 
 def _recorded(client, args) -> tuple[int, dict]:
     """run_jump_call with everything the stack publishes meanwhile recorded (--record)."""
+    from jump_design_pkg.client import full_names
     from jump_sim_pkg.record import Recorder
     with Recorder(client.node, args.record) as recorder:
-        recorder.wait_matched()
-        here = client.node.get_namespace().rstrip("/")
-        recorder.wait_heard([f"{here}/{name}" for name in JUMP_NODES], MATCH_HEARD)
+        recorder.wait_ready(full_names(client.node.get_namespace(), JUMP_NODES), RECORD_WAIT)
         outcome = run_jump_call(client, args)
         time.sleep(RECORD_TAIL)
     _say_recorded(recorder)
@@ -510,6 +510,7 @@ def _recorded_sweep(goal, points: list, args) -> list[dict]:
     too, on /jump/verdict), with everything the stack publishes meanwhile recorded (--record);
     the rows done as run_sweep gives them. A Ctrl-C cancels the goal."""
     import dataclasses
+    from jump_design_pkg.client import full_names
     from jump_sim_pkg.client import StackClient
     from jump_sim_pkg.record import Recorder
     # signals stay this process's, so that a Ctrl-C can still cancel the goal over ROS
@@ -517,9 +518,8 @@ def _recorded_sweep(goal, points: list, args) -> list[dict]:
                      handle_signals=False) as client:
         with stack_for_call(client, SWEEP_NODES, client.sweep_ready):
             with Recorder(client.node, args.record) as recorder:
-                recorder.wait_matched(published=SWEEP_PUBLISHES)
-                here = client.node.get_namespace().rstrip("/")
-                recorder.wait_heard([f"{here}/{name}" for name in SWEEP_NODES], MATCH_HEARD)
+                recorder.wait_ready(full_names(client.node.get_namespace(), SWEEP_NODES),
+                                    RECORD_WAIT, published=SWEEP_PUBLISHES)
                 with _progress(len(points), "sweep") as bar:
                     try:
                         answer = client.sweep(goal, on_feedback=lambda feedback: bar.update(

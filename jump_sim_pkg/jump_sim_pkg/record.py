@@ -40,9 +40,6 @@ TOPICS = (
     (wire.ROBOT_DESCRIPTION_TOPIC, String, wire.ROBOT_DESCRIPTION_QOS),
     (wire.MARKERS_TOPIC, MarkerArray, wire.MARKERS_QOS),
 )
-# How long a new recording waits for its subscriptions to match the publishers in the graph
-# before it lets the work start, so that the first messages are in it [s].
-MATCH_TIMEOUT = 3.0  # [s]
 
 
 def type_name(msg_type) -> str:
@@ -113,7 +110,7 @@ class Recorder:
                 msg_type, topic, functools.partial(self._write, connection), qos, raw=True))
             self.counts[topic] = 0
 
-    def wait_matched(self, timeout_sec: float = MATCH_TIMEOUT,
+    def wait_matched(self, timeout_sec: float,
                      published=tuple(topic for topic, _, _ in TOPICS)) -> bool:
         """Until each subscription has matched the publishers the graph shows for its topic,
         and at least one on each topic of `published` (the stack's design, sim and monitor
@@ -152,6 +149,14 @@ class Recorder:
         with self._heard_changed:
             return self._heard_changed.wait_for(lambda: set(nodes) <= self._heard,
                                                 max(0.0, deadline - time.monotonic()))
+
+    def wait_ready(self, nodes, timeout_sec: float,
+                   published=tuple(topic for topic, _, _ in TOPICS)) -> bool:
+        """wait_matched(published), then wait_heard(nodes), within one timeout_sec: from then
+        on, what those nodes publish is in the bag. False if the time passed first."""
+        deadline = time.monotonic() + timeout_sec
+        return (self.wait_matched(timeout_sec, published)
+                and self.wait_heard(nodes, max(0.0, deadline - time.monotonic())))
 
     def summary(self) -> str:
         """What it recorded, in one line."""

@@ -70,31 +70,41 @@ def _float_param(description: str, low: float, high: float) -> ParameterDescript
         FloatingPointRange(from_value=low, to_value=high)])
 
 
-class _Grid:
-    """Which samples of a run go out on one stream: the first at or after each multiple of
-    its period of sim time (every sample with period 0), and only while the stream has a
-    reader, counted every READER_CHECK_SAMPLES samples so that a viewer that subscribes
-    mid-run is served from then on."""
+class _Stream:
+    """One live stream of a run: which samples go out on it (the first at or after each
+    multiple of its period of sim time; every sample with period 0), while it has a reader,
+    counted every READER_CHECK_SAMPLES samples so that a viewer that subscribes mid-run is
+    served from then on; and the samples held for it until flush()."""
 
     READER_CHECK_SAMPLES = 50  # [samples]: a reader matched mid-run waits at most this long
 
-    def __init__(self, publisher, period: float) -> None:
-        self._pub = publisher
+    def __init__(self, publisher, period: float, fill: Callable) -> None:
+        self.publisher = publisher
         self._period = period  # [s] of sim time
+        self._fill = fill  # (sample, stamp) -> the message to publish
         self._next = 0.0  # [s] sim time of the next message
         self._until_check = 0  # samples until the readers are counted again
         self._read = True
+        self._held: list[Sample] = []
 
-    def due(self, time: float) -> bool:
-        """Whether the sample at sim time `time` [s] goes out on this stream."""
+    def take(self, sample: Sample) -> bool:
+        """Hold the sample if it goes out on this stream; whether it does."""
         self._until_check -= 1
         if self._until_check <= 0:
             self._until_check = self.READER_CHECK_SAMPLES
-            self._read = self._pub.get_subscription_count() > 0
-        if time < self._next:
+            self._read = self.publisher.get_subscription_count() > 0
+        if sample.time < self._next:
             return False
-        self._next = _next_on_grid(time, self._period)
+        self._next = _next_on_grid(sample.time, self._period)
+        if self._read:
+            self._held.append(sample)
         return self._read
+
+    def flush(self, offset: float) -> None:
+        """Publish the samples held, in order, stamped `offset` [s] on from their sim time."""
+        for sample in self._held:
+            self.publisher.publish(self._fill(sample, convert.stamp(offset + sample.time)))
+        self._held.clear()
 
 
 class _LiveStreams:
@@ -120,31 +130,26 @@ class _LiveStreams:
         self._joint_msg = JointState(name=list(JOINT_NAMES))
         self._clock_msg = Clock()
         self._markers = RobotMarkers(robot)
-        self._pubs = (node._clock_pub, node._state_pub, node._joint_pub, node._markers_pub)
-        self._grids = [_Grid(node._clock_pub, _period(node.get_parameter("clock_rate").value))]
+        self._clock = _Stream(node._clock_pub, _period(node.get_parameter("clock_rate").value),
+                              self._clock_of)
+        self._streams = [self._clock]
         if rate > 0.0:
-            self._grids += [_Grid(node._state_pub, _period(rate)),
-                            _Grid(node._joint_pub, joint_period),
-                            _Grid(node._markers_pub, joint_period)]
-        self._held: list[list[Sample]] = [[] for _ in self._grids]  # each stream's, in order
+            self._streams += [_Stream(node._state_pub, _period(rate), self._state_of),
+                              _Stream(node._joint_pub, joint_period, self._joint_of),
+                              _Stream(node._markers_pub, joint_period, self._markers.update)]
         self._messages_held = 0
-        self._fill = (self._clock, self._state, self._joint, self._markers_of)
 
     def publish(self, sample: Sample) -> None:
         """The run's on_sample."""
-        for grid, held in zip(self._grids, self._held):
-            if grid.due(sample.time):
-                held.append(sample)
-                self._messages_held += 1
+        for stream in self._streams:
+            self._messages_held += stream.take(sample)
         if self._messages_held >= self._batch:
             self.flush()
 
     def flush(self) -> None:
         """Publish every message held, topic by topic, each topic's in order."""
-        for pub, fill, held in zip(self._pubs, self._fill, self._held):
-            for sample in held:
-                pub.publish(fill(sample, convert.stamp(self._offset + sample.time)))
-            held.clear()
+        for stream in self._streams:
+            stream.flush(self._offset)
         self._messages_held = 0
 
     def end(self, sim_clock: float) -> None:
@@ -153,27 +158,23 @@ class _LiveStreams:
         what it does meanwhile (a design for the next run) at that run's start."""
         self.flush()
         end = convert.stamp(sim_clock)
-        if end != self._clock_msg.clock and self._pubs[0].get_subscription_count() > 0:
-            self._clock_msg.clock = end
-            self._pubs[0].publish(self._clock_msg)
+        if end != self._clock_msg.clock and self._clock.publisher.get_subscription_count() > 0:
+            self._clock.publisher.publish(self._clock_of(None, end))
 
-    def _clock(self, _sample: Sample, stamp) -> Clock:
+    def _clock_of(self, _sample: Optional[Sample], stamp) -> Clock:
         self._clock_msg.clock = stamp
         return self._clock_msg
 
-    def _state(self, sample: Sample, stamp) -> JumpState:
+    def _state_of(self, sample: Sample, stamp) -> JumpState:
         return convert.state_msg(sample, self._state_msg.design_id, stamp, self._state_msg)
 
-    def _joint(self, sample: Sample, stamp) -> JointState:
+    def _joint_of(self, sample: Sample, stamp) -> JointState:
         msg = self._joint_msg
         msg.header.stamp = stamp
         msg.position = [sample.leg_height, sample.stroke]
         msg.velocity = [sample.leg_velocity, sample.stroke_velocity]
         msg.effort = [sample.ground_force, sample.actuator_force]
         return msg
-
-    def _markers_of(self, sample: Sample, stamp) -> MarkerArray:
-        return self._markers.update(sample, stamp)
 
 
 @dataclasses.dataclass

@@ -16,7 +16,7 @@ import sys
 import time
 from typing import Optional
 
-from jump_design_pkg.client import full_namespace
+from jump_design_pkg.client import full_names, full_namespace
 from jump_design_pkg.runtime import PARENT_PID_ENV
 from jump_design_pkg.wire import COMMON_PARAMETERS, LANDING_MODES, NODE_PARAMETERS
 
@@ -76,7 +76,7 @@ class Stack:
 
     def full_names(self) -> list[str]:
         """The nodes' fully qualified names: /NS/sim_node, ..."""
-        return [f"{self.namespace.rstrip('/')}/{name}" for name in self.nodes]
+        return full_names(self.namespace, self.nodes)
 
     def dead(self) -> list[str]:
         """Names of the nodes whose process has ended."""
@@ -338,10 +338,9 @@ def _recording(path: str, namespace: str, nodes):
     with RosClient("jump_stack_recorder", background=True, handle_signals=False,
                    namespace=namespace) as client:
         with Recorder(client.node, path) as recorder:
-            if not (recorder.wait_matched(START_WAIT)
-                    and recorder.wait_heard(nodes, START_WAIT)):
+            if not recorder.wait_ready(nodes, 2 * START_WAIT):  # matched, then heard
                 print("jump stack: the recorder did not hear from every node within "
-                      f"{START_WAIT:g} s; recording what it has", file=sys.stderr)
+                      f"{2 * START_WAIT:g} s; recording what it has", file=sys.stderr)
             print(f"jump stack: recording into {recorder.folder}", flush=True)
             yield recorder
         print(f"jump stack: {recorder.summary()}", file=sys.stderr)
