@@ -1,5 +1,6 @@
 """The whole stack end to end: real design, sim and monitor nodes, each in its own process."""
 
+import contextlib
 import csv
 import json
 import os
@@ -514,6 +515,7 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client,
     said = open(tmp_path / "up.err", "w+")
     up = subprocess.Popen([str(root / "jumpctl"), "up", "--params-file", str(params),
                            "--param", "monitor_node:h_max_tolerance=0.01",
+                           "--param", "sim_node:real_time_factor=1.0",  # a jump of 0.7 s
                            "--record", str(bag) + ".mcap"],
                           stdout=subprocess.PIPE, stderr=said, text=True,
                           start_new_session=True)
@@ -545,6 +547,10 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client,
         served = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.1",
                              "--mass-rate", "1.9", "--json")
         assert served.returncode == 0, served.stderr
+        # with the action's feedback, relayed by the daemon: a line a phase (no terminal)
+        phases = [line.split()[2] for line in served.stderr.splitlines()
+                  if line.startswith("jump ")]
+        assert phases == ["crouched", "stroke", "flight", "landing", "settled"], served.stderr
         served = json.loads(served.stdout)
         assert served["verdict"]["h_max_rel_error"] == pytest.approx(
             stack_client.verdict(d.design_id).h_max_rel_error, abs=1e-12)
@@ -583,19 +589,42 @@ def test_jumpctl_discovers_a_stack_that_has_no_daemon_past_a_stale_socket(start_
 
     from jump_sim_pkg.daemon import socket_path
 
-    start_stack()
+    import pathlib
+    import pty
+    import subprocess
+
+    start_stack(params={"sim_node": {"real_time_factor": 1.0}})  # a 1 m jump takes 1.5 s
     assert stack_client.stack_ready(READY)
     stale = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     stale.bind(socket_path("/"))
     stale.close()  # the file stays, nobody listens
+    # stderr on a terminal: the paced jump's feedback as one live line, rewritten in place
+    terminal, terminal_end = pty.openpty()
     try:
-        run = run_jumpctl("jump", "--jump-rate", "0.92", "--leg-length", "0.1", "--mass-rate",
-                          "1.9", "--json")
-        assert run.returncode == 0, run.stderr
-        report = json.loads(run.stdout)
+        run = subprocess.Popen([str(pathlib.Path(__file__).resolve().parents[1] / "jumpctl"),
+                                "jump", "--jump-rate", "0.92", "--leg-length", "1.0",
+                                "--mass-rate", "1.9", "--json"],
+                               stdout=subprocess.PIPE, stderr=terminal_end, text=True)
+        os.close(terminal_end)
+        watchdog = threading.Timer(120.0, run.kill)  # a hung jumpctl ends the read below
+        watchdog.start()
+        said = b""
+        with contextlib.suppress(OSError):  # EIO: the terminal's last writer has gone
+            while chunk := os.read(terminal, 65536):  # read as it comes: a full one blocks
+                said += chunk
+        out, _ = run.communicate(timeout=10.0)
+        watchdog.cancel()
+        assert run.returncode == 0, said
+        report = json.loads(out)
         assert report["verdict"]["passed"] is True
         assert stack_client.verdict(report["design"]["design_id"]) is not None  # this stack's
+        lines = said.decode().split("\r\x1b[K")[1:]  # each state over the one before
+        times = [float(line.split()[4]) for line in lines]
+        # every phase change, and at least one state every 0.1 s of wall time between: 1.5 s
+        assert len(lines) >= 15 and times == sorted(times), lines
+        assert lines[-1].split()[2] == "settled" and lines[-1].endswith("\r\n"), lines[-1]
     finally:
+        os.close(terminal)
         os.unlink(socket_path("/"))
 
 

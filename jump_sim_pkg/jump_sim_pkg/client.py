@@ -99,17 +99,22 @@ class StackClient(DesignClient):
                           timeout_sec, self.context)
 
     def simulate(self, design: DesignMsg, settings: SimSettings, timeout_sec: float = 600.0,
-                 include_trajectory: bool = False) -> Optional[SimulateJump.Result]:
+                 include_trajectory: bool = False,
+                 on_feedback=None) -> Optional[SimulateJump.Result]:
         """Send a SimulateJump goal and wait for its result (with every state sample of the
-        run in its trajectory if include_trajectory); None when it was refused, timed out, or
+        run in its trajectory if include_trajectory); on_feedback(state), if given, gets the
+        action's feedback JumpStates (each phase change; a paced run's every 0.1 s of wall
+        time too) on the client's executor thread. None when it was refused, timed out, or
         the run is gone: the monitor reported it missing (its sim node stopped sending news
         of it), or the action server left the graph for SERVER_GONE_AFTER. last_failure then
         says which."""
         self.last_failure = ""
         with self._verdict_arrived:  # a verdict on an earlier run of this design is stale now
             self._verdicts.pop(design.design_id, None)
+        callback = (lambda msg: on_feedback(msg.feedback.state)) if on_feedback else None
         goal_future = self._action.send_goal_async(SimulateJump.Goal(
-            design=design, settings=settings, include_trajectory=include_trajectory))
+            design=design, settings=settings, include_trajectory=include_trajectory),
+            feedback_callback=callback)
         if not self.wait(goal_future, 10.0):
             self.last_failure = "no sim node accepted the goal within 10 s"
             return None

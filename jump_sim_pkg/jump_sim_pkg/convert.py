@@ -93,6 +93,15 @@ def state_msg(sample: Sample, design_id: str, stamp, msg: JumpState | None = Non
     return msg
 
 
+def state_to_dict(msg: JumpState) -> dict:
+    """A JumpState as a JSON-ready dict: time [s] on the sim clock, design_id, phase, and its
+    float fields (SI units)."""
+    out = {"time": msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9,
+           "design_id": msg.design_id, "phase": int(msg.phase)}
+    out.update({field: getattr(msg, field) for field in STATE_FIELDS})
+    return out
+
+
 def result_msg(outcome: JumpOutcome, design: DesignMsg) -> JumpResult:
     """A JumpResult message from a run's outcome and the design it simulated."""
     report = sim_report(outcome, float(design.stroke), float(design.buckling_load))

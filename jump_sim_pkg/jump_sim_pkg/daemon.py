@@ -65,9 +65,10 @@ def _same_user(conn: socket.socket) -> bool:
     return uid == os.getuid()
 
 
-def call(namespace: str, request: dict) -> Optional[dict]:
+def call(namespace: str, request: dict, on_feedback=None) -> Optional[dict]:
     """The daemon's answer to `request`, or None where no daemon of this user answers for this
-    stack (no socket, a stale one, a path too long, a folder not private)."""
+    stack (no socket, a stale one, a path too long, a folder not private). A jump's feedback
+    comes first, a {"feedback": state} line each, for on_feedback(state) if given."""
     path = socket_path(namespace)
     if path is None:
         return None
@@ -86,13 +87,19 @@ def call(namespace: str, request: dict) -> Optional[dict]:
         try:
             conn.sendall(json.dumps(request).encode() + b"\n")
             with conn.makefile("rb") as answer:
-                line = answer.readline()
+                while True:
+                    line = answer.readline()
+                    news = json.loads(line) if line else None
+                    if not (isinstance(news, dict) and "feedback" in news):
+                        break
+                    if on_feedback is not None:
+                        on_feedback(news["feedback"])
         except OSError as error:
             raise RuntimeError(f"the stack's jumpctl daemon ({path}): {error}") from None
-    if not line:
+    if news is None:
         raise RuntimeError(f"the stack's jumpctl daemon ({path}) closed the connection "
                            "without an answer")
-    return json.loads(line)
+    return news
 
 
 class Daemon:
@@ -133,12 +140,22 @@ class Daemon:
                     except (OSError, ValueError):
                         return
                     self.connection.settimeout(None)
-                    answer = (daemon.answer(request) if isinstance(request, dict)
-                              else {"error": "jumpctl daemon: a request is a JSON object"})
-                    try:
-                        self.wfile.write(json.dumps(answer).encode() + b"\n")
-                    except OSError:
-                        pass  # the caller has gone (a Ctrl-C): nobody to answer
+                    # feedback comes on the client's executor thread, the answer on this one
+                    writing, answered = threading.Lock(), [False]
+
+                    def send(news: dict, last: bool = False) -> None:
+                        with writing:
+                            if answered[0]:
+                                return  # a feedback message late after the result
+                            answered[0] = last
+                            try:
+                                self.wfile.write(json.dumps(news).encode() + b"\n")
+                            except OSError:
+                                pass  # the caller has gone (a Ctrl-C): nobody to answer
+
+                    send(daemon.answer(request, lambda state: send({"feedback": state}))
+                         if isinstance(request, dict)
+                         else {"error": "jumpctl daemon: a request is a JSON object"}, True)
 
             class Server(socketserver.ThreadingUnixStreamServer):
                 daemon_threads = True  # close() does not wait for a caller's connection
@@ -156,8 +173,9 @@ class Daemon:
         self._thread.start()
         return ""
 
-    def answer(self, request: dict) -> dict:
-        """A request's answer: {"exit", "report"}, {"refused"} or {"error"}."""
+    def answer(self, request: dict, on_state=None) -> dict:
+        """A request's answer: {"exit", "report"}, {"refused"} or {"error"}; on_state(state
+        dict) gets a jump's feedback as it runs."""
         from jump_sim_pkg import jumpctl
         if request.get("command") == "ping":
             return {"pong": True}
@@ -168,7 +186,7 @@ class Daemon:
         args = argparse.Namespace(**request["args"])
         with self._one_at_a_time:
             try:
-                status, report = jumpctl.run_jump_call(self._client, args)
+                status, report = jumpctl.run_jump_call(self._client, args, on_state)
             except jumpctl.Refused as error:
                 return {"refused": str(error)}
             except Exception as error:  # noqa: BLE001 - the caller gets it, the daemon serves on

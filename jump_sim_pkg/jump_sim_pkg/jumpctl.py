@@ -253,16 +253,55 @@ def write_trajectory(trajectory, path: str) -> None:
     print(f"wrote {len(trajectory.time)} state samples to {path}", file=sys.stderr)
 
 
-def run_jump_call(client, args) -> tuple[int, dict]:
-    """Design, simulate and judge one jump through a ready stack; (exit status, report)."""
+class LiveLine:
+    """A jump's action feedback (convert.state_to_dict's dicts) on stderr while it runs: on a
+    terminal one line, rewritten in place, that stays as the run's last state; elsewhere (a
+    log, a pipe) a line at each phase change."""
+
+    def __init__(self, out=None) -> None:
+        self._out = out if out is not None else sys.stderr
+        self._tty = self._out.isatty()
+        self._start: Optional[float] = None  # [s] sim time of the first state heard
+        self._phase: Optional[int] = None
+        self._open = False  # the terminal line has no line end yet
+
+    def __call__(self, state: dict) -> None:
+        from jump_sim_pkg.outcome import Phase
+        if self._start is None:
+            self._start = state["time"]
+        phase = state["phase"]
+        name = {int(p): p.name.lower() for p in Phase}.get(phase, str(phase))
+        text = (f"jump {state['design_id'][:8]}: {name:<9} t {state['time'] - self._start:6.3f}"
+                f" s  body {state['body_height']:7.4f} m {state['body_velocity']:+7.3f} m/s"
+                f"  ground {state['ground_force']:9.4g} N")
+        if self._tty:
+            self._out.write("\r\x1b[K" + text)  # back to the line's start, the rest erased
+            self._open = True
+        elif phase != self._phase:
+            self._out.write(text + "\n")
+        self._phase = phase
+        self._out.flush()
+
+    def close(self) -> None:
+        if self._open:
+            self._out.write("\n")
+            self._out.flush()
+            self._open = False
+
+
+def run_jump_call(client, args, on_state=None) -> tuple[int, dict]:
+    """Design, simulate and judge one jump through a ready stack; (exit status, report).
+    on_state(state dict), if given, gets the action's feedback as the jump runs."""
     response = call_design(client, design_request(args))
     from jump_sim_pkg.report import LANDING_NAMES
     landing = (SimSettings.LANDING_DEFAULT if args.landing is None
                else int(LANDING_NAMES[args.landing]))
     settings = SimSettings(force_scale=args.force_scale or 0.0, landing_mode=landing)
     trajectory_file = getattr(args, "trajectory", None)
-    action_result = client.simulate(response.design, settings,
-                                    include_trajectory=bool(trajectory_file))
+    from jump_sim_pkg.convert import state_to_dict
+    action_result = client.simulate(
+        response.design, settings, include_trajectory=bool(trajectory_file),
+        on_feedback=(lambda state: on_state(state_to_dict(state))) if on_state else None)
     if action_result is None:
         raise RuntimeError(f"no jump result: {client.last_failure}")
     result = action_result.result
@@ -294,13 +333,13 @@ SWEEP_NODES = ("monitor_node", "sweep_node")  # and a sweep through the stack
 RECORD_WAIT = 8.0  # [s]
 
 
-def _recorded(client, args) -> tuple[int, dict]:
+def _recorded(client, args, on_state=None) -> tuple[int, dict]:
     """run_jump_call with everything the stack publishes meanwhile recorded (--record)."""
     from jump_design_pkg.client import full_names
     from jump_sim_pkg.record import Recorder
     with Recorder(client.node, args.record) as recorder:
         recorder.wait_ready(full_names(client.node.get_namespace(), JUMP_NODES), RECORD_WAIT)
-        outcome = run_jump_call(client, args)
+        outcome = run_jump_call(client, args, on_state)
         time.sleep(RECORD_TAIL)
     _say_recorded(recorder)
     return outcome
@@ -310,14 +349,14 @@ def _say_recorded(recorder) -> None:
     print(recorder.summary(), file=sys.stderr)
 
 
-def _jump_here(args, namespace: str) -> tuple[int, dict]:
+def _jump_here(args, namespace: str, on_state=None) -> tuple[int, dict]:
     """The jump through a client of this process: the stack it discovers, or one it starts."""
     from jump_sim_pkg.client import StackClient
     with StackClient("jumpctl_jump", namespace=namespace) as client:
         with stack_for_call(client, JUMP_NODES, client.stack_ready):
             if args.record:
-                return _recorded(client, args)
-            return run_jump_call(client, args)
+                return _recorded(client, args, on_state)
+            return run_jump_call(client, args, on_state)
 
 
 def cmd_jump(args) -> int:
@@ -335,19 +374,25 @@ def cmd_jump(args) -> int:
     _check_record(args.record)
     namespace = _namespace(args)
     answer = None
-    # --record and --trajectory need a client of this process; JUMPCTL_NO_DAEMON=1 asks for one
-    if not (args.record or args.trajectory or os.environ.get("JUMPCTL_NO_DAEMON") == "1"):
-        from jump_sim_pkg import daemon
-        portable = {key: value for key, value in vars(args).items() if key != "func"}
-        answer = daemon.call(namespace, {"command": "jump", "args": portable})
-    if answer is not None:  # `jumpctl up`'s daemon ran it
-        if "refused" in answer:
-            raise Refused(answer["refused"])
-        if "error" in answer:
-            raise RuntimeError(answer["error"])
-        status, report = answer["exit"], answer["report"]
-    else:
-        status, report = _jump_here(args, namespace)
+    line = LiveLine()
+    try:
+        # --record and --trajectory need a client of this process; JUMPCTL_NO_DAEMON=1 asks
+        # for one
+        if not (args.record or args.trajectory or os.environ.get("JUMPCTL_NO_DAEMON") == "1"):
+            from jump_sim_pkg import daemon
+            portable = {key: value for key, value in vars(args).items() if key != "func"}
+            answer = daemon.call(namespace, {"command": "jump", "args": portable},
+                                 on_feedback=line)
+        if answer is not None:  # `jumpctl up`'s daemon ran it
+            if "refused" in answer:
+                raise Refused(answer["refused"])
+            if "error" in answer:
+                raise RuntimeError(answer["error"])
+            status, report = answer["exit"], answer["report"]
+        else:
+            status, report = _jump_here(args, namespace, line)
+    finally:
+        line.close()
     print(json.dumps(report, indent=2) if args.json else jump_table(report))
     if args.render and report["sim"]["status"] != JumpResult.STATUS_OK:
         print(f"jumpctl: nothing rendered: the jump did not complete "

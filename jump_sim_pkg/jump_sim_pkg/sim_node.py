@@ -7,6 +7,7 @@ import dataclasses
 import math
 import queue
 import threading
+import time
 from typing import Callable, Optional
 
 import mujoco
@@ -53,6 +54,10 @@ MAX_QUEUED_RUNS = 500  # [goals]
 # Live messages an unpaced run holds and publishes together (_LiveStreams): at the default
 # 100 Hz, some 50 ms of sim time, about 1 ms of wall time.
 LIVE_BATCH = 16  # [messages]
+# A paced run's action feedback: a state at every phase change, and between them one at most
+# this often in wall time, enough for a live line (jumpctl jump) or a progress bar. An
+# unpaced run, over in tens of milliseconds, sends its phase changes only.
+FEEDBACK_PERIOD = 0.1  # [s] of wall time
 
 
 def _next_on_grid(now: float, period: float) -> float:
@@ -353,9 +358,16 @@ class SimNode(Node):
         # the robot of this run, for RViz, robot_state_publisher and a recording
         self._description_pub.publish(String(data=export.urdf(robot)))
 
+        live_feedback = feedback is not None and config.real_time_factor > 0.0
+        next_feedback = [time.monotonic() + FEEDBACK_PERIOD]  # [s] wall time
+
         def on_sample(sample: Sample) -> None:
             rows.append(convert.trajectory_row(sample))
             streams.publish(sample)
+            if live_feedback and time.monotonic() >= next_feedback[0]:
+                next_feedback[0] = time.monotonic() + FEEDBACK_PERIOD
+                feedback(convert.state_msg(sample, design_id,
+                                           convert.stamp(offset + sample.time)))
 
         def on_phase(sample: Sample) -> None:
             streams.flush()  # the samples before a phase event go out before it
