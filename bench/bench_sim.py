@@ -30,7 +30,8 @@ from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import JumpResult, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
 from jump_sim_pkg.client import StackClient
-from jump_sim_pkg.jump import JumpSimulation, SimConfig, run_jump
+from jump_sim_pkg.jump import SimConfig, run_jump
+from jump_sim_pkg.simulation import JumpSimulation
 from jump_sim_pkg.robot import RobotSpec
 from jump_sim_pkg.stack import Stack
 

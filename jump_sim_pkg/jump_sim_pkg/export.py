@@ -8,7 +8,7 @@ from xml.sax.saxutils import quoteattr
 
 import mujoco
 
-from jump_sim_pkg.jump import JumpSimulation
+from jump_sim_pkg.simulation import JumpSimulation
 from jump_sim_pkg.outcome import SimConfig
 from jump_sim_pkg.robot import BODY_HALF_SIZE, RobotSpec, Scale, build_spec
 

@@ -19,7 +19,8 @@ import numpy as np  # noqa: E402
 from PIL import Image, ImageDraw, ImageFont  # noqa: E402 (matplotlib's own dependency)
 
 from jump_sim_pkg.report import LANDING_NAMES  # noqa: E402
-from jump_sim_pkg.jump import JumpOutcome, JumpSimulation, SimConfig, run_jump  # noqa: E402
+from jump_sim_pkg.jump import JumpOutcome, SimConfig, run_jump  # noqa: E402
+from jump_sim_pkg.simulation import JumpSimulation  # noqa: E402
 from jump_sim_pkg.robot import BODY_HALF_SIZE, RobotSpec  # noqa: E402
 
 SUFFIXES = (".png", ".gif", ".mp4")  # filmstrip and plot; videos

@@ -61,7 +61,7 @@ def test_the_stiffest_foot_holds_the_simulated_landing_within_p_buc():
 @pytest.mark.parametrize("l, m_hat", [(0.1, 1.9), (0.1, 20.0), (2.0, 20.0)])
 def test_a_damped_or_ringing_pad_lands_as_the_library_says(l, m_hat, zeta, ratio):
     # A heavily damped pad shortens MuJoCo's time constant of the contact, most under a heavy
-    # body (the held robot's), which the timestep must resolve (jump._foot_time); an
+    # body (the held robot's), which the timestep must resolve (simulation._foot_time); an
     # underdamped one peaks after the strike, not at it (model.impact_peak)
     rigid = model.solve_design(l, jump_rate=0.92, mass_rate=m_hat)[0]
     c = dataclasses.replace(rigid.constants, k_foot=ratio * float(rigid.k_leg),
