@@ -57,13 +57,27 @@ fi
 
 hash_of() { cat "$@" | sha256sum | cut -c1-16; }
 
+# A long stage's output as one line rewritten in place on a terminal (its log has all of it);
+# nothing elsewhere, where the stage's first and last words say enough.
+live_line() {
+  if [ -t 2 ]; then
+    local line
+    while IFS= read -r line; do
+      printf '\r\033[K  %.*s' "$(( ${COLUMNS:-100} - 3 ))" "$line" >&2
+    done
+    printf '\r\033[K' >&2
+  else
+    cat > /dev/null
+  fi
+}
+
 req_hash=$(hash_of requirements.txt scripts/mend_ros_wheels.py)
 if [ "$(cat "$VENV/.jump-stamp" 2>/dev/null)" != "$req_hash" ]; then
   echo "setup: creating $VENV and installing requirements.txt (about 1 min and 760 MB on first use)" >&2
   [ -x "$VENV/bin/python" ] || "$PYTHON" -m venv "$VENV"
   mkdir -p "$ROOT/log"
-  if ! "$VENV/bin/python" -m pip install --disable-pip-version-check -r requirements.txt \
-      > "$ROOT/log/pip-install.log" 2>&1; then
+  if ! "$VENV/bin/python" -m pip install --disable-pip-version-check -r requirements.txt 2>&1 \
+      | tee "$ROOT/log/pip-install.log" | live_line; then
     tail -n 20 "$ROOT/log/pip-install.log" >&2
     echo "setup: pip install failed; full log in log/pip-install.log" >&2
     exit 1

@@ -37,7 +37,7 @@ def launched_nodes() -> list[dict]:
 
 
 def test_the_launch_file_starts_the_stack_s_nodes_by_installed_executables():
-    nodes = launched_nodes()
+    nodes = [node for node in launched_nodes() if node["package"] != "robot_state_publisher"]
     assert sorted(node["name"] for node in nodes) == sorted(NODE_CLASSES)
     installed = {(ep.dist.name.replace("-", "_"), ep.name): ep.value
                  for ep in entry_points(group="console_scripts") if ep.dist is not None}
@@ -48,8 +48,22 @@ def test_the_launch_file_starts_the_stack_s_nodes_by_installed_executables():
         assert target.split(":")[0] == NODE_CLASSES[node["name"]].__module__, (node, target)
 
 
+def test_robot_state_publisher_is_started_with_a_robot_and_named_to_the_sim_node():
+    # robot_state_publisher (not on PyPI) is built only on a full install: its parameters
+    # are those its source (ros/robot_state_publisher, jazzy) declares, and use_sim_time
+    rsp = [node for node in launched_nodes() if node["package"] == "robot_state_publisher"]
+    assert [(node["executable"], node["name"]) for node in rsp] == [
+        ("robot_state_publisher", "robot_state_publisher")]
+    assert rsp[0]["params"] == ["robot_description", "use_sim_time"]
+    text = LAUNCH_FILE.read_text()
+    # the sim node hands each run's URDF to it by that name, and publishes none itself
+    assert 'describer = "robot_state_publisher"' in text
+    assert '"robot_state_publisher": describer' in text
+
+
 def test_every_parameter_the_launch_file_sets_is_declared_by_its_node():
-    nodes = [node for node in launched_nodes() if node["params"]]
+    nodes = [node for node in launched_nodes()
+             if node["params"] and node["package"] != "robot_state_publisher"]
     assert nodes  # the file sets some (auto mode)
     # In a ROS domain of their own: built in the tests' domain (and destroyed), they broke
     # later stack tests of this process (goals unanswered, verdicts missing), 3 of them once.

@@ -65,9 +65,13 @@ def test_jumpctl_up_refuses_a_bad_parameter_before_it_starts_anything(item, name
     assert "jump stack up" not in done.stdout
 
 
-def test_jumpctl_up_exits_2_when_a_node_refuses_a_value_out_of_its_range():
-    done = run_jumpctl("up", "--param", "sim_node:force_scale=-1", timeout=90.0)
+@pytest.mark.parametrize("item, named", [
+    ("sim_node:force_scale=-1", "force_scale"),
+    ("sim_node:robot_state_publisher=two words", "robot_state_publisher"),  # no node name
+])
+def test_jumpctl_up_exits_2_when_a_node_refuses_a_value(item, named):
+    done = run_jumpctl("up", "--param", item, timeout=90.0)
     assert done.returncode == 2, (done.stdout, done.stderr)
-    assert "sim_node did not start" in done.stderr and "force_scale" in done.stderr
+    assert "sim_node did not start" in done.stderr and named in done.stderr, done.stderr
     assert "Traceback" not in done.stderr
     assert "jump stack up" not in done.stdout

@@ -679,6 +679,36 @@ def test_the_robot_is_described_and_drawn_for_rviz_on_the_sim_clock(start_stack,
                for l, b in zip(leg, body))
 
 
+def test_a_sim_node_that_hands_its_robots_to_a_robot_state_publisher_says_when_none_is_there(
+        start_stack, stack_client):
+    # told that a robot_state_publisher owns robot_description (as the launch file tells it
+    # on a full install), the sim node publishes none itself; where that node is missing,
+    # its status says so and the runs go on
+    from std_msgs.msg import String
+    from jump_design_pkg.wire import ROBOT_DESCRIPTION_QOS
+
+    start_stack(params={"sim_node": {"robot_state_publisher": "robot_state_publisher"}})
+    assert stack_client.stack_ready(READY)
+    node = stack_client.node
+    descriptions, statuses = [], []
+    node.create_subscription(String, "/robot_description", descriptions.append,
+                             ROBOT_DESCRIPTION_QOS)
+    node.create_subscription(DiagnosticArray, "/diagnostics", lambda array: statuses.extend(
+        s for s in array.status if s.name == "sim_node: simulation"), RELIABLE_EVENTS)
+    time.sleep(1.0)  # let the new subscriptions match
+    assert stack_client.simulate(design(stack_client), SimSettings()).success
+    deadline = time.monotonic() + 5.0
+    while time.monotonic() < deadline and not (
+            statuses and statuses[-1].level == DiagnosticStatus.WARN):
+        time.sleep(0.1)
+    assert node.count_publishers("/robot_description") == 0 and not descriptions
+    assert statuses[-1].level == DiagnosticStatus.WARN, statuses[-1]
+    assert ("robot_description: /robot_state_publisher/set_parameters not there"
+            in statuses[-1].message), statuses[-1].message
+    values = {v.key: v.value for v in statuses[-1].values}
+    assert values["runs"] == "1" and values["OK"] == "1", values
+
+
 def test_every_node_reports_its_status_every_second(start_stack, stack_client):
     start_stack(nodes=("design_node", "sim_node", "monitor_node", "sweep_node"))
     assert stack_client.stack_ready(READY)
@@ -705,6 +735,7 @@ def test_every_node_reports_its_status_every_second(start_stack, stack_client):
     assert values("design_node: design service")["designed"] == "1"
     sim = values("sim_node: simulation")
     assert (sim["runs"], sim["OK"], sim["queued"]) == ("1", "1", "0")
+    assert sim["robot_description"] == "published"  # by the sim node: no robot_state_publisher
     assert float(sim["sim_clock"]) > 0.3  # the 0.1 m jump's sim time has passed on it
     assert values("sweep_node: sweeps")["sweeps"] == "0"
 

@@ -31,6 +31,13 @@ def mjcf(robot: RobotSpec, config: SimConfig = SimConfig()) -> str:
     return spec.to_xml()
 
 
+def example_urdf() -> str:
+    """URDF of the paper's example robot (J^ = 0.92, l = 1 m, m^ = 1.9): robot_state_publisher
+    will not start without a robot_description, and the sim node sends each run's own."""
+    from jump_design_pkg import model
+    return urdf(RobotSpec.of_design(model.design_for_jump_rate(0.92, 1.9, 1.0)))
+
+
 def urdf(robot: RobotSpec, name: str = "two_mass_jumper") -> str:
     """URDF of the robot: links `leg` (the column, m_l) and `body` (m_b), joints `leg_z`
     (world to leg, vertical) and `stroke` (leg to body, 0 to l_acc, effort F), the names

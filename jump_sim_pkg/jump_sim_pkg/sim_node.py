@@ -13,10 +13,13 @@ from typing import Callable, Optional
 import mujoco
 import rclpy
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rcl_interfaces.srv import SetParameters
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.logging import get_logger
+from rclpy.exceptions import InvalidNodeNameException, InvalidServiceNameException
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
@@ -235,6 +238,11 @@ class SimNode(Node):
             "is the design's zeta_foot) [-]; 1 = critical", 1e-3, 100.0))
         self.declare_parameter("max_sim_time", 0.0, _float_param(
             "sim time limit of one run [s]; 0 = from the robot's time scales", 0.0, 1e5))
+        self.declare_parameter("robot_state_publisher", "", ParameterDescriptor(
+            description=f"a robot_state_publisher node, by its name in this node's namespace, "
+                        f"that owns {ROBOT_DESCRIPTION_TOPIC}: each run's URDF is set as its "
+                        f"robot_description parameter and this node publishes none; empty: this "
+                        f"node publishes {ROBOT_DESCRIPTION_TOPIC} itself", read_only=True))
         self.declare_parameter("auto_simulate", False, ParameterDescriptor(
             description=f"simulate every design published on {DESIGN_TOPIC} (but a sweep's "
                         "rows, which the sweep node has jumped)"))
@@ -251,8 +259,20 @@ class SimNode(Node):
         self._phase_pub = self.create_publisher(JumpState, PHASE_TOPIC, PHASE_QOS)
         self._clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, CLOCK_QOS)
         self._markers_pub = self.create_publisher(MarkerArray, MARKERS_TOPIC, MARKERS_QOS)
-        self._description_pub = self.create_publisher(String, ROBOT_DESCRIPTION_TOPIC,
-                                                      ROBOT_DESCRIPTION_QOS)
+        # robot_description has one publisher: this node's, or the robot_state_publisher's
+        # that it hands each run's URDF to (which then publishes the robot's TF too)
+        self._describer = self.get_parameter("robot_state_publisher").value
+        self._description_pub = self._set_description = None
+        self._description_trouble = ""  # why the last run's URDF did not reach its describer
+        if self._describer:
+            try:
+                self._set_description = self.create_client(
+                    SetParameters, f"{self._describer}/set_parameters")
+            except (InvalidServiceNameException, InvalidNodeNameException) as error:
+                raise ValueError(f"robot_state_publisher: {error}") from None
+        else:
+            self._description_pub = self.create_publisher(String, ROBOT_DESCRIPTION_TOPIC,
+                                                          ROBOT_DESCRIPTION_QOS)
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RESULT_QOS)
         self._trajectory_pub = self.create_publisher(JumpTrajectory, TRAJECTORY_TOPIC,
                                                      TRAJECTORY_QOS)
@@ -272,20 +292,29 @@ class SimNode(Node):
                                     result_timeout=RESULT_KEPT_FOR, **ACTION_QOS)
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, DESIGN_QOS)
         topics = (STATE_TOPIC, PHASE_TOPIC, RESULT_TOPIC, TRAJECTORY_TOPIC, JOINT_STATES_TOPIC,
-                  CLOCK_TOPIC, MARKERS_TOPIC, ROBOT_DESCRIPTION_TOPIC)
+                  CLOCK_TOPIC, MARKERS_TOPIC) + ((ROBOT_DESCRIPTION_TOPIC,) if self._description_pub
+                                                 else ())
         self.get_logger().info(f"serving {self.resolve_topic_name(SIMULATE_ACTION)}; publishing "
-                               + ", ".join(map(self.resolve_topic_name, topics)))
+                               + ", ".join(map(self.resolve_topic_name, topics))
+                               + ("; each run's URDF to " + self.resolve_service_name(
+                                   self._set_description.srv_name)
+                                   if self._set_description else ""))
 
     def _status(self) -> tuple[int, str, dict]:
         """Its status every second: the runs since it started, by outcome, those queued, and
         the sim clock."""
         ran = dict(self._ran)  # one copy: the worker thread counts on meanwhile
+        trouble = self._description_trouble
         values = {"runs": sum(ran.values()), **ran, "queued": self._runs.qsize(),
-                  "sim_clock": f"{self._sim_clock:.6f}"}
-        level = diagnostics.WARN if ran.get("failed") else diagnostics.OK  # a bug: the log
+                  "sim_clock": f"{self._sim_clock:.6f}",
+                  "robot_description": trouble or (f"to {self._describer}" if self._describer
+                                                   else "published")}
+        # a bug (the log says which), or the robot not where RViz looks for it
+        level = diagnostics.WARN if ran.get("failed") or trouble else diagnostics.OK
         outcomes = ", ".join(f"{n} {name}" for name, n in sorted(ran.items()))
         return level, (f"{values['runs']} runs ({outcomes or 'none yet'}), {values['queued']} "
-                       f"queued, sim clock {self._sim_clock:.3f} s"), values
+                       f"queued, sim clock {self._sim_clock:.3f} s"
+                       + (f"; robot_description: {trouble}" if trouble else "")), values
 
     def _check_parameters(self, params) -> SetParametersResult:
         for param in params:
@@ -355,8 +384,7 @@ class SimNode(Node):
         streams = _LiveStreams(self, robot, design_id, offset,
                                LIVE_BATCH if config.real_time_factor == 0.0 else 1)
         rows: list[tuple] = []  # every sample, for the run's JumpTrajectory
-        # the robot of this run, for RViz, robot_state_publisher and a recording
-        self._description_pub.publish(String(data=export.urdf(robot)))
+        self._describe(export.urdf(robot))
 
         live_feedback = feedback is not None and config.real_time_factor > 0.0
         next_feedback = [time.monotonic() + FEEDBACK_PERIOD]  # [s] wall time
@@ -395,6 +423,28 @@ class SimNode(Node):
             f"(predicted {design.predicted_h_max:.6g} m), {outcome.steps} steps of "
             f"{outcome.timestep:.3g} s in {outcome.wall_time:.3f} s wall; {outcome.message}")
         return result, trajectory
+
+    def _describe(self, urdf: str) -> None:
+        """The run's robot as URDF, for RViz and a recording: on robot_description, or as the
+        robot_description parameter of the robot_state_publisher that owns that topic (not
+        awaited: it parses the URDF while the run starts; its joint names are every run's)."""
+        if self._description_pub is not None:
+            self._description_pub.publish(String(data=urdf))
+            return
+        if not self._set_description.service_is_ready():
+            self._description_trouble = (
+                f"{self.resolve_service_name(self._set_description.srv_name)} not there: the "
+                f"runs' robots are not described")
+            return
+        request = SetParameters.Request(parameters=[
+            Parameter("robot_description", value=urdf).to_parameter_msg()])
+        self._set_description.call_async(request).add_done_callback(self._on_described)
+
+    def _on_described(self, future) -> None:
+        results = future.result().results if future.result() is not None else []
+        refused = [result.reason for result in results if not result.successful]
+        self._description_trouble = (f"{self._describer} refused the run's URDF: {refused[0]}"
+                                     if refused else "")
 
     def _on_goal(self, _goal) -> GoalResponse:
         # counted from acceptance to the end of _execute (both on the one executor thread), so
