@@ -61,9 +61,10 @@ hash_of() { cat "$@" | sha256sum | cut -c1-16; }
 # nothing elsewhere, where the stage's first and last words say enough.
 live_line() {
   if [ -t 2 ]; then
-    local line
+    local line cols
+    cols=$(stty size <&2 2>/dev/null | cut -d' ' -f2)  # a wrapped line would not be rewritten
     while IFS= read -r line; do
-      printf '\r\033[K  %.*s' "$(( ${COLUMNS:-100} - 3 ))" "$line" >&2
+      printf '\r\033[K  %.*s' "$(( ${cols:-80} - 3 ))" "$line" >&2
     done
     printf '\r\033[K' >&2
   else

@@ -129,6 +129,10 @@ def test_jumpctl_design_json_and_refusal(start_stack):
     assert "jump_rate" in refused.stderr
     bad_set = run_jumpctl("design", "--jump-rate", "0.9", "--leg-length", "0.1", "--set", "X=1")
     assert bad_set.returncode == 2 and "--set" in bad_set.stderr
+    # a request's 0 takes the design node's own k_foot: 0 cannot be asked for
+    no_foot = run_jumpctl("design", "--jump-rate", "0.9", "--leg-length", "0.1", "--set",
+                          "k_foot=0")
+    assert no_foot.returncode == 2 and "leave --set k_foot out" in no_foot.stderr, no_foot.stderr
     table = run_jumpctl("design", "--jump-rate", "0.92", "--leg-length", "1", "--set", "E=6.9e10")
     assert table.returncode == 0, table.stderr
     assert "N/m^2" in table.stdout and "6.9e+10" in table.stdout

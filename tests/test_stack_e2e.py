@@ -135,6 +135,29 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
     assert all(0.5 < gap < 1.5 for gap in gaps), gaps
 
 
+def test_a_feedback_callback_that_raises_costs_the_goal_nothing(start_stack, stack_client):
+    # the callback runs on the client's executor thread, which an exception would stop: the
+    # result would then never be taken, and simulate() would wait out its timeout
+    start_stack()
+    assert stack_client.stack_ready(READY)
+    heard = []
+
+    def broken(state) -> None:
+        heard.append(state.phase)
+        raise RuntimeError("a bug of the caller's")
+
+    done = stack_client.simulate(design(stack_client), SimSettings(), timeout_sec=30.0,
+                                 on_feedback=broken)
+    assert done is not None and done.success, stack_client.last_failure
+    assert heard == [JumpState.PHASE_CROUCHED]  # its first feedback, then no more
+    # and the client serves on: the next goal has its feedback
+    phases = []
+    assert stack_client.simulate(design(stack_client), SimSettings(), timeout_sec=30.0,
+                                 on_feedback=lambda state: phases.append(state.phase)).success
+    assert phases[:3] == [JumpState.PHASE_CROUCHED, JumpState.PHASE_STROKE,
+                          JumpState.PHASE_FLIGHT], phases
+
+
 def test_joint_states_at_a_rate_of_their_own(start_stack, stack_client):
     start_stack(params={"sim_node": {"publish_rate": 1000.0, "joint_state_rate": 50.0}})
     assert stack_client.stack_ready(READY)
@@ -618,7 +641,8 @@ def test_jumpctl_discovers_a_stack_that_has_no_daemon_past_a_stale_socket(start_
         report = json.loads(out)
         assert report["verdict"]["passed"] is True
         assert stack_client.verdict(report["design"]["design_id"]) is not None  # this stack's
-        lines = said.decode().split("\r\x1b[K")[1:]  # each state over the one before
+        # each state over the one before (anything else said on stderr passed over)
+        lines = [line for line in said.decode().split("\r\x1b[K") if line.startswith("jump ")]
         times = [float(line.split()[4]) for line in lines]
         # every phase change, and at least one state every 0.1 s of wall time between: 1.5 s
         assert len(lines) >= 15 and times == sorted(times), lines
@@ -679,15 +703,22 @@ def test_the_robot_is_described_and_drawn_for_rviz_on_the_sim_clock(start_stack,
                for l, b in zip(leg, body))
 
 
-def test_a_sim_node_that_hands_its_robots_to_a_robot_state_publisher_says_when_none_is_there(
-        start_stack, stack_client):
+@pytest.mark.parametrize("describer, trouble", [
+    ("robot_state_publisher", "robot_description: /robot_state_publisher/set_parameters not "
+                              "there"),
+    # a real node whose parameter service refuses robot_description (it declares none), as
+    # robot_state_publisher refuses a URDF it cannot parse
+    ("monitor_node", "robot_description: monitor_node refused the run's URDF: "),
+])
+def test_a_sim_node_that_hands_its_robots_to_a_robot_state_publisher_says_what_went_wrong(
+        start_stack, stack_client, describer, trouble):
     # told that a robot_state_publisher owns robot_description (as the launch file tells it
-    # on a full install), the sim node publishes none itself; where that node is missing,
-    # its status says so and the runs go on
+    # on a full install), the sim node publishes none itself; where that node is missing or
+    # refuses the URDF, its status says so and the runs go on
     from std_msgs.msg import String
     from jump_design_pkg.wire import ROBOT_DESCRIPTION_QOS
 
-    start_stack(params={"sim_node": {"robot_state_publisher": "robot_state_publisher"}})
+    start_stack(params={"sim_node": {"robot_state_publisher": describer}})
     assert stack_client.stack_ready(READY)
     node = stack_client.node
     descriptions, statuses = [], []
@@ -697,16 +728,16 @@ def test_a_sim_node_that_hands_its_robots_to_a_robot_state_publisher_says_when_n
         s for s in array.status if s.name == "sim_node: simulation"), RELIABLE_EVENTS)
     time.sleep(1.0)  # let the new subscriptions match
     assert stack_client.simulate(design(stack_client), SimSettings()).success
+    def values() -> dict:
+        return {v.key: v.value for v in statuses[-1].values} if statuses else {}
+
     deadline = time.monotonic() + 5.0
-    while time.monotonic() < deadline and not (
-            statuses and statuses[-1].level == DiagnosticStatus.WARN):
+    while time.monotonic() < deadline and values().get("runs") != "1":  # a status after it
         time.sleep(0.1)
     assert node.count_publishers("/robot_description") == 0 and not descriptions
+    assert values()["runs"] == "1" and values()["OK"] == "1", values()
     assert statuses[-1].level == DiagnosticStatus.WARN, statuses[-1]
-    assert ("robot_description: /robot_state_publisher/set_parameters not there"
-            in statuses[-1].message), statuses[-1].message
-    values = {v.key: v.value for v in statuses[-1].values}
-    assert values["runs"] == "1" and values["OK"] == "1", values
+    assert trouble in statuses[-1].message, statuses[-1].message
 
 
 def test_every_node_reports_its_status_every_second(start_stack, stack_client):

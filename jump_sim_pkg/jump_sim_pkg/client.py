@@ -111,7 +111,7 @@ class StackClient(DesignClient):
         self.last_failure = ""
         with self._verdict_arrived:  # a verdict on an earlier run of this design is stale now
             self._verdicts.pop(design.design_id, None)
-        callback = (lambda msg: on_feedback(msg.feedback.state)) if on_feedback else None
+        callback = self._guarded(on_feedback, lambda msg: msg.feedback.state)
         goal_future = self._action.send_goal_async(SimulateJump.Goal(
             design=design, settings=settings, include_trajectory=include_trajectory),
             feedback_callback=callback)
@@ -128,6 +128,27 @@ class StackClient(DesignClient):
             return f"the run is gone: {verdict.reason}" if verdict and verdict.missing else ""
 
         return self._await_result(handle, self._action, "the sim node", timeout_sec, run_gone)
+
+    def _guarded(self, on_feedback, part):
+        """A feedback callback for send_goal_async that hands on_feedback part(message), or
+        None without one. An exception of on_feedback's is logged and its later feedback
+        dropped: raised on the executor thread, it would stop this client's every callback,
+        and the goal's result would never be taken."""
+        if on_feedback is None:
+            return None
+        failed = []
+
+        def callback(msg) -> None:
+            if failed:
+                return
+            try:
+                on_feedback(part(msg))
+            except Exception as error:  # noqa: BLE001 - the caller's code, reported once
+                failed.append(error)
+                self.node.get_logger().error(f"feedback callback failed, no more feedback "
+                                             f"for this goal: {error!r}")
+
+        return callback
 
     def _await_result(self, handle, action: ActionClient, server: str, timeout_sec: float,
                       gone=lambda: ""):
@@ -161,7 +182,7 @@ class StackClient(DesignClient):
         self.last_failure = ""
         if not poll_until(self._sweep_client().server_is_ready, 10.0, self.context):
             return None
-        callback = (lambda msg: on_feedback(msg.feedback)) if on_feedback else None
+        callback = self._guarded(on_feedback, lambda msg: msg.feedback)
         goal_future = self._sweep.send_goal_async(goal, feedback_callback=callback)
         if not self.wait(goal_future, 10.0) or not goal_future.result().accepted:
             return None

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import queue
 import socket
 import socketserver
 import stat
@@ -26,6 +27,11 @@ CONNECT_TIMEOUT = 1.0  # [s]
 # 600 s) and the verdict's, with room.
 ANSWER_TIMEOUT = 660.0  # [s]
 REQUEST_TIMEOUT = 5.0  # [s] the daemon waits this long for a connection's request line
+# A write to a caller that has stopped reading gives up after this long [s]; it has then
+# missed the feedback and answer, and says the daemon closed without one.
+WRITE_TIMEOUT = 30.0  # [s]
+# Feedback lines queued for a caller at most: some 10 s of a paced run's.
+FEEDBACK_HELD = 100  # [lines]
 READY_TIMEOUT = 30.0  # [s] for the daemon's client to discover the stack it serves
 
 
@@ -68,7 +74,8 @@ def _same_user(conn: socket.socket) -> bool:
 def call(namespace: str, request: dict, on_feedback=None) -> Optional[dict]:
     """The daemon's answer to `request`, or None where no daemon of this user answers for this
     stack (no socket, a stale one, a path too long, a folder not private). A jump's feedback
-    comes first, a {"feedback": state} line each, for on_feedback(state) if given."""
+    comes first, a {"feedback": state} line each, for on_feedback(state) if given (an
+    OSError of its own would be reported as the daemon's; jumpctl's LiveLine raises none)."""
     path = socket_path(namespace)
     if path is None:
         return None
@@ -100,6 +107,51 @@ def call(namespace: str, request: dict, on_feedback=None) -> Optional[dict]:
         raise RuntimeError(f"the stack's jumpctl daemon ({path}) closed the connection "
                            "without an answer")
     return news
+
+
+class _Lines:
+    """What goes back to one caller, a JSON line each, written by a thread of its own: a
+    jump's feedback comes on the daemon client's executor thread, which must never wait on a
+    caller's socket (results and verdicts of every call go through it), so feedback is queued
+    (at most FEEDBACK_HELD lines; more are dropped) and the answer goes last."""
+
+    def __init__(self, out) -> None:
+        self._out = out
+        self._queue: "queue.SimpleQueue[Optional[dict]]" = queue.SimpleQueue()
+        self._lock = threading.Lock()  # feedback and the answer come on different threads
+        self._held = 0
+        self._answered = False
+        self._writer = threading.Thread(target=self._write, name="jumpctl_daemon_lines",
+                                        daemon=True)
+        self._writer.start()
+
+    def feedback(self, state: dict) -> None:
+        with self._lock:
+            if not self._answered and self._held < FEEDBACK_HELD:  # after the answer: late
+                self._held += 1
+                self._queue.put({"feedback": state})
+
+    def last(self, answer: dict) -> None:
+        """The answer, after the feedback queued before it; returns once it is written or the
+        caller is given up on."""
+        with self._lock:
+            self._answered = True
+            self._queue.put(answer)
+            self._queue.put(None)
+        self._writer.join()
+
+    def _write(self) -> None:
+        gone = False
+        while (news := self._queue.get()) is not None:
+            if "feedback" in news:
+                with self._lock:
+                    self._held -= 1
+            if gone:
+                continue
+            try:
+                self._out.write(json.dumps(news).encode() + b"\n")
+            except OSError:  # the caller has gone (a Ctrl-C) or stopped reading: nobody to
+                gone = True  # answer
 
 
 class Daemon:
@@ -139,23 +191,14 @@ class Daemon:
                         request = json.loads(self.rfile.readline())
                     except (OSError, ValueError):
                         return
-                    self.connection.settimeout(None)
-                    # feedback comes on the client's executor thread, the answer on this one
-                    writing, answered = threading.Lock(), [False]
-
-                    def send(news: dict, last: bool = False) -> None:
-                        with writing:
-                            if answered[0]:
-                                return  # a feedback message late after the result
-                            answered[0] = last
-                            try:
-                                self.wfile.write(json.dumps(news).encode() + b"\n")
-                            except OSError:
-                                pass  # the caller has gone (a Ctrl-C): nobody to answer
-
-                    send(daemon.answer(request, lambda state: send({"feedback": state}))
-                         if isinstance(request, dict)
-                         else {"error": "jumpctl daemon: a request is a JSON object"}, True)
+                    # A caller that stops reading (suspended, a slow pipe) holds up only its
+                    # own writer: a write blocked WRITE_TIMEOUT gives up on it.
+                    self.connection.settimeout(WRITE_TIMEOUT)
+                    lines = _Lines(self.wfile)
+                    answer = (daemon.answer(request, lines.feedback)
+                              if isinstance(request, dict)
+                              else {"error": "jumpctl daemon: a request is a JSON object"})
+                    lines.last(answer)
 
             class Server(socketserver.ThreadingUnixStreamServer):
                 daemon_threads = True  # close() does not wait for a caller's connection

@@ -76,6 +76,11 @@ def design_request(args) -> ComputeDesign.Request:
             value = float(text)
         except ValueError:
             raise Refused(f"--set {name}: not a number: {text!r}") from None
+        from jump_design_pkg.model import OPTIONAL_CONSTANTS
+        if value == 0.0 and _CONSTANT_FIELDS[name] in OPTIONAL_CONSTANTS:
+            raise Refused(f"--set {name}: 0 cannot be asked for: a request's 0 takes the "
+                          f"design node's own {name} (none unless its parameter sets one), "
+                          f"so leave --set {name} out")
         if value == 0.0 or not math.isfinite(value):
             raise Refused(f"--set {name}: must be a finite non-zero number, got {text!r}")
         setattr(request.constants, _CONSTANT_FIELDS[name], value)
@@ -256,37 +261,43 @@ def write_trajectory(trajectory, path: str) -> None:
 class LiveLine:
     """A jump's action feedback (convert.state_to_dict's dicts) on stderr while it runs: on a
     terminal one line, rewritten in place, that stays as the run's last state; elsewhere (a
-    log, a pipe) a line at each phase change."""
+    log, a pipe) a line at each phase change. A stderr that has gone (a closed pipe) is
+    passed over: the jump goes on."""
 
     def __init__(self, out=None) -> None:
+        from jump_sim_pkg.outcome import Phase
         self._out = out if out is not None else sys.stderr
         self._tty = self._out.isatty()
+        self._names = {int(p): p.name.lower() for p in Phase}
+        self._last = {int(Phase.SETTLED), int(Phase.ENDED)}  # a run's last phase event
         self._start: Optional[float] = None  # [s] sim time of the first state heard
         self._phase: Optional[int] = None
         self._open = False  # the terminal line has no line end yet
 
     def __call__(self, state: dict) -> None:
-        from jump_sim_pkg.outcome import Phase
         if self._start is None:
             self._start = state["time"]
         phase = state["phase"]
-        name = {int(p): p.name.lower() for p in Phase}.get(phase, str(phase))
-        text = (f"jump {state['design_id'][:8]}: {name:<9} t {state['time'] - self._start:6.3f}"
-                f" s  body {state['body_height']:7.4f} m {state['body_velocity']:+7.3f} m/s"
-                f"  ground {state['ground_force']:9.4g} N")
-        if self._tty:
-            self._out.write("\r\x1b[K" + text)  # back to the line's start, the rest erased
-            self._open = True
-        elif phase != self._phase:
-            self._out.write(text + "\n")
-        self._phase = phase
-        self._out.flush()
+        text = (f"jump {state['design_id'][:8]}: {self._names.get(phase, str(phase)):<9} "
+                f"t {state['time'] - self._start:6.3f} s  body {state['body_height']:7.4f} m "
+                f"{state['body_velocity']:+7.3f} m/s  ground {state['ground_force']:9.4g} N")
+        with contextlib.suppress(OSError):
+            if self._tty:
+                self._out.write("\r\x1b[K" + text)  # back to the line's start, the rest erased
+                self._open = True
+            elif phase != self._phase:
+                self._out.write(text + "\n")
+            self._phase = phase
+            if phase in self._last:  # what the call says next goes on a line of its own
+                self.close()
+            self._out.flush()
 
     def close(self) -> None:
         if self._open:
-            self._out.write("\n")
-            self._out.flush()
             self._open = False
+            with contextlib.suppress(OSError):
+                self._out.write("\n")
+                self._out.flush()
 
 
 def run_jump_call(client, args, on_state=None) -> tuple[int, dict]:

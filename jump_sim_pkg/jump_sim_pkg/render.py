@@ -47,7 +47,7 @@ def robot_of_report(design: dict) -> RobotSpec:
 def config_of_report(sim: dict, sample_period: float, robot: RobotSpec) -> SimConfig:
     """The reported run's configuration. Its timestep is handed on only if it was not the
     policy's for this robot: a given timestep is used throughout, where the policy's run
-    takes longer steps in mid-stroke (jump.MID_STROKE_STEPS)."""
+    takes longer steps in mid-stroke (simulation.MID_STROKE_STEPS)."""
     s = sim["settings"]
     config = SimConfig(force_scale=s["force_scale"], timestep=0.0,
                        flight_timestep=s["flight_timestep"],

@@ -17,7 +17,7 @@ from rcl_interfaces.srv import SetParameters
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.logging import get_logger
-from rclpy.exceptions import InvalidNodeNameException, InvalidServiceNameException
+from rclpy.exceptions import InvalidServiceNameException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.task import Future
@@ -61,6 +61,8 @@ LIVE_BATCH = 16  # [messages]
 # this often in wall time, enough for a live line (jumpctl jump) or a progress bar. An
 # unpaced run, over in tens of milliseconds, sends its phase changes only.
 FEEDBACK_PERIOD = 0.1  # [s] of wall time
+# How often a run's URDF held for a robot_state_publisher not yet discovered is offered again.
+DESCRIBER_RETRY = 1.0  # [s]
 
 
 def _next_on_grid(now: float, period: float) -> float:
@@ -264,12 +266,17 @@ class SimNode(Node):
         self._describer = self.get_parameter("robot_state_publisher").value
         self._description_pub = self._set_description = None
         self._description_trouble = ""  # why the last run's URDF did not reach its describer
+        self._description_held: Optional[str] = None  # a URDF its describer has not got yet
+        self._description_lock = threading.Lock()  # held on the worker, sent on the executor
         if self._describer:
             try:
                 self._set_description = self.create_client(
                     SetParameters, f"{self._describer}/set_parameters")
-            except (InvalidServiceNameException, InvalidNodeNameException) as error:
+            except InvalidServiceNameException as error:
                 raise ValueError(f"robot_state_publisher: {error}") from None
+            # a run that starts before the describer is discovered (the first, as a launch
+            # starts them all at once) hands its URDF on once it is
+            self.create_timer(DESCRIBER_RETRY, self._send_description)
         else:
             self._description_pub = self.create_publisher(String, ROBOT_DESCRIPTION_TOPIC,
                                                           ROBOT_DESCRIPTION_QOS)
@@ -431,18 +438,32 @@ class SimNode(Node):
         if self._description_pub is not None:
             self._description_pub.publish(String(data=urdf))
             return
-        if not self._set_description.service_is_ready():
-            self._description_trouble = (
-                f"{self.resolve_service_name(self._set_description.srv_name)} not there: the "
-                f"runs' robots are not described")
-            return
+        with self._description_lock:
+            self._description_held = urdf  # the newest run's: an older one is passed over
+        self._send_description()
+
+    def _send_description(self) -> None:
+        """Hand the URDF held on to the describer, where its service is there."""
+        with self._description_lock:
+            urdf = self._description_held
+            if urdf is None:
+                return
+            if not self._set_description.service_is_ready():
+                self._description_trouble = (
+                    f"{self.resolve_service_name(self._set_description.srv_name)} not there: "
+                    f"the robot of the last run is not described")
+                return
+            self._description_held = None
         request = SetParameters.Request(parameters=[
             Parameter("robot_description", value=urdf).to_parameter_msg()])
         self._set_description.call_async(request).add_done_callback(self._on_described)
 
     def _on_described(self, future) -> None:
-        results = future.result().results if future.result() is not None else []
-        refused = [result.reason for result in results if not result.successful]
+        answer = future.result() if not future.cancelled() else None
+        if answer is None:
+            self._description_trouble = f"{self._describer} did not answer"
+            return
+        refused = [result.reason for result in answer.results if not result.successful]
         self._description_trouble = (f"{self._describer} refused the run's URDF: {refused[0]}"
                                      if refused else "")
 

@@ -275,6 +275,6 @@ class JumpSimulation:
         if any(counts):
             name = _WARNING_NAMES.get(next(i for i, n in enumerate(counts) if n), "unknown")
             raise Diverged(f"MuJoCo warning {name} at t = "
-                            f"{self.data.time * self.scale.time:.6g} s")
+                           f"{self.data.time * self.scale.time:.6g} s")
         if not all(map(math.isfinite, self.qpos.tolist() + self.qvel.tolist())):
             raise Diverged("non-finite state")

@@ -1,6 +1,10 @@
-"""Where jumpctl's daemon puts its socket: a folder of this user's alone, one name a namespace."""
+"""Where jumpctl's daemon puts its socket: a folder of this user's alone, one name a namespace;
+and how it writes to a caller."""
 
+import json
 import os
+import socket
+import threading
 
 from jump_sim_pkg import daemon
 
@@ -32,3 +36,53 @@ def test_a_request_the_daemon_cannot_read_gets_an_error_not_a_crash():
     assert serving.answer({"command": "ping"}) == {"pong": True}
     assert "unknown command" in serving.answer({"command": "fly"})["error"]
     assert "args" in serving.answer({"command": "jump", "args": [1, 2]})["error"]
+
+
+def _read_lines(sock) -> list:
+    with sock.makefile("rb") as lines:
+        return [json.loads(line) for line in lines]
+
+
+def test_a_caller_gets_its_feedback_in_order_then_the_answer_and_nothing_late():
+    ours, theirs = socket.socketpair()
+    read = []
+    reader = threading.Thread(target=lambda: read.extend(_read_lines(theirs)))
+    reader.start()
+    out = ours.makefile("wb", buffering=0)
+    lines = daemon._Lines(out)
+    for phase in range(5):
+        lines.feedback({"phase": phase})
+    lines.last({"exit": 0})
+    lines.feedback({"phase": 9})  # after the answer: dropped
+    out.close()
+    ours.close()
+    reader.join(10.0)
+    assert read == [{"feedback": {"phase": p}} for p in range(5)] + [{"exit": 0}]
+
+
+def test_a_caller_that_stops_reading_never_holds_up_the_feedback_s_thread():
+    # the feedback comes on the daemon client's executor thread, which every call's results
+    # and verdicts go through: a caller whose socket is full (suspended, say) must not stop it
+    ours, theirs = socket.socketpair()
+    ours.settimeout(0.5)  # the handler's WRITE_TIMEOUT, shortened
+    out = ours.makefile("wb", buffering=0)
+    lines = daemon._Lines(out)
+    big = "x" * 100_000  # a few of these fill the socket's buffer
+    fed = threading.Thread(target=lambda: [lines.feedback({"pad": big}) for _ in range(1000)])
+    fed.start()
+    fed.join(10.0)
+    assert not fed.is_alive()  # each call queued (or dropped) its line, none waited
+    answered = threading.Thread(target=lines.last, args=({"exit": 0},))
+    answered.start()
+    answered.join(10.0)
+    assert not answered.is_alive()  # the blocked write gave up: the caller is given up on
+    out.close()
+    ours.close()
+    theirs.settimeout(5.0)
+    said = b""
+    while chunk := theirs.recv(1 << 20):
+        said += chunk
+    # what got through is whole feedback lines from the start, at most FEEDBACK_HELD of them
+    whole = said.split(b"\n")[:-1]
+    assert 0 < len(whole) <= daemon.FEEDBACK_HELD
+    assert all(json.loads(line) == {"feedback": {"pad": big}} for line in whole)

@@ -66,3 +66,13 @@ def test_the_urdf_read_by_mujoco_has_the_design_s_masses_joints_and_ranges(l, m_
     # the body sits on top of the leg's column
     mujoco.mj_forward(m, data := mujoco.MjData(m))
     assert data.xpos[m.body("body").id][2] > l
+
+
+def test_the_robot_robot_state_publisher_starts_with_is_the_paper_s_example():
+    # the launch file's until the first run sends its own: a URDF with /joint_states' joints
+    m = mujoco.MjModel.from_xml_string(export.example_urdf())
+    example = robot(1.0, 1.9, 0.92)
+    assert [m.joint(i).name for i in range(m.njnt)] == ["leg_z", "stroke"]
+    assert m.body("body").mass[0] == pytest.approx(example.body_mass, rel=1e-12)
+    assert list(m.jnt_range[m.joint("stroke").id]) == pytest.approx([0.0, example.stroke],
+                                                                    rel=1e-12)
