@@ -703,23 +703,19 @@ def test_the_robot_is_described_and_drawn_for_rviz_on_the_sim_clock(start_stack,
                for l, b in zip(leg, body))
 
 
-@pytest.mark.parametrize("describer, trouble", [
-    ("robot_state_publisher", "robot_description: /robot_state_publisher/set_parameters not "
-                              "there"),
-    # a real node whose parameter service refuses robot_description (it declares none), as
-    # robot_state_publisher refuses a URDF it cannot parse
-    ("monitor_node", "robot_description: monitor_node refused the run's URDF: "),
-])
 def test_a_sim_node_that_hands_its_robots_to_a_robot_state_publisher_says_what_went_wrong(
-        start_stack, stack_client, describer, trouble):
-    # told that a robot_state_publisher owns robot_description (as the launch file tells it
-    # on a full install), the sim node publishes none itself; where that node is missing or
-    # refuses the URDF, its status says so and the runs go on
+        start_stack, stack_client):
+    # Told that a robot_state_publisher owns robot_description (as the launch file tells it
+    # on a full install), the sim node publishes none itself. Its describer here is a real
+    # node whose parameter service refuses robot_description (it declares none), as
+    # robot_state_publisher refuses a URDF it cannot parse: missing at first, then started.
     from std_msgs.msg import String
     from jump_design_pkg.wire import ROBOT_DESCRIPTION_QOS
 
-    start_stack(params={"sim_node": {"robot_state_publisher": describer}})
-    assert stack_client.stack_ready(READY)
+    start_stack(nodes=("design_node", "sim_node"),
+                params={"sim_node": {"robot_state_publisher": "monitor_node"}})
+    assert stack_client.wait_for_service(READY)
+    assert stack_client._action.wait_for_server(timeout_sec=READY)
     node = stack_client.node
     descriptions, statuses = [], []
     node.create_subscription(String, "/robot_description", descriptions.append,
@@ -727,17 +723,24 @@ def test_a_sim_node_that_hands_its_robots_to_a_robot_state_publisher_says_what_w
     node.create_subscription(DiagnosticArray, "/diagnostics", lambda array: statuses.extend(
         s for s in array.status if s.name == "sim_node: simulation"), RELIABLE_EVENTS)
     time.sleep(1.0)  # let the new subscriptions match
-    assert stack_client.simulate(design(stack_client), SimSettings()).success
-    def values() -> dict:
-        return {v.key: v.value for v in statuses[-1].values} if statuses else {}
 
-    deadline = time.monotonic() + 5.0
-    while time.monotonic() < deadline and values().get("runs") != "1":  # a status after it
-        time.sleep(0.1)
+    def status_when(done, timeout: float = 8.0) -> DiagnosticStatus:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and not (statuses and done(statuses[-1])):
+            time.sleep(0.1)
+        assert statuses and done(statuses[-1]), statuses[-1:]
+        return statuses[-1]
+
+    assert stack_client.simulate(design(stack_client), SimSettings()).success
+    missing = status_when(lambda s: {v.key: v.value for v in s.values}.get("runs") == "1")
+    assert missing.level == DiagnosticStatus.WARN  # and the run went on: OK
+    assert "robot_description: /monitor_node/set_parameters not there" in missing.message
+    assert {v.key: v.value for v in missing.values}["OK"] == "1"
+    # the run's URDF, held, goes to the describer once it is there (its answer: refused)
+    start_stack(nodes=("monitor_node",))
+    refused = status_when(lambda s: "refused" in s.message, timeout=15.0)
+    assert "robot_description: monitor_node refused the run's URDF: " in refused.message
     assert node.count_publishers("/robot_description") == 0 and not descriptions
-    assert values()["runs"] == "1" and values()["OK"] == "1", values()
-    assert statuses[-1].level == DiagnosticStatus.WARN, statuses[-1]
-    assert trouble in statuses[-1].message, statuses[-1].message
 
 
 def test_every_node_reports_its_status_every_second(start_stack, stack_client):
