@@ -36,7 +36,7 @@ from jump_design_pkg import convert as design_convert
 from jump_design_pkg import quantities
 from jump_design_pkg.model import SIZINGS
 from jump_design_pkg.wire import LANDING_MODES
-from jump_msgs_defs.msg import JumpResult, SimSettings
+from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
 
 EXIT_OK, EXIT_FAILED, EXIT_REFUSED = 0, 1, 2
@@ -265,11 +265,12 @@ class LiveLine:
     passed over: the jump goes on."""
 
     def __init__(self, out=None) -> None:
-        from jump_sim_pkg.outcome import Phase
         self._out = out if out is not None else sys.stderr
         self._tty = self._out.isatty()
-        self._names = {int(p): p.name.lower() for p in Phase}
-        self._last = {int(Phase.SETTLED), int(Phase.ENDED)}  # a run's last phase event
+        # from the message's constants: the core's Phase would cost this call its imports
+        self._names = {getattr(JumpState, name): name.removeprefix("PHASE_").lower()
+                       for name in dir(JumpState) if name.startswith("PHASE_")}
+        self._last = {JumpState.PHASE_SETTLED, JumpState.PHASE_ENDED}  # a run's last event
         self._start: Optional[float] = None  # [s] sim time of the first state heard
         self._phase: Optional[int] = None
         self._open = False  # the terminal line has no line end yet
