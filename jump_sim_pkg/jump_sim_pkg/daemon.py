@@ -8,6 +8,7 @@ where one answers, and discovers the stack itself where none does (a stack start
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import queue
@@ -27,8 +28,8 @@ CONNECT_TIMEOUT = 1.0  # [s]
 # 600 s) and the verdict's, with room.
 ANSWER_TIMEOUT = 660.0  # [s]
 REQUEST_TIMEOUT = 5.0  # [s] the daemon waits this long for a connection's request line
-# A write to a caller that has stopped reading gives up after this long [s]; it has then
-# missed the feedback and answer, and says the daemon closed without one.
+# A write to a caller that has stopped reading gives up after this long [s]; the caller, if
+# it reads again, finds its answer missing (a line cut short counts as none) and says so.
 WRITE_TIMEOUT = 30.0  # [s]
 # Feedback lines queued for a caller at most: some 10 s of a paced run's.
 FEEDBACK_HELD = 100  # [lines]
@@ -96,14 +97,17 @@ def call(namespace: str, request: dict, on_feedback=None) -> Optional[dict]:
             with conn.makefile("rb") as answer:
                 while True:
                     line = answer.readline()
-                    news = json.loads(line) if line else None
+                    try:  # a line cut short (the daemon gave up on writing it) is none
+                        news = json.loads(line) if line.endswith(b"\n") else None
+                    except ValueError:
+                        news = None
                     if not (isinstance(news, dict) and "feedback" in news):
                         break
                     if on_feedback is not None:
                         on_feedback(news["feedback"])
         except OSError as error:
             raise RuntimeError(f"the stack's jumpctl daemon ({path}): {error}") from None
-    if news is None:
+    if not isinstance(news, dict):
         raise RuntimeError(f"the stack's jumpctl daemon ({path}) closed the connection "
                            "without an answer")
     return news
@@ -149,7 +153,11 @@ class _Lines:
             if gone:
                 continue
             try:
-                self._out.write(json.dumps(news).encode() + b"\n")
+                line = json.dumps(news).encode()
+            except (TypeError, ValueError) as error:  # a bug: the caller hears of it
+                line = json.dumps({"error": f"jumpctl daemon: not JSON: {error}"}).encode()
+            try:
+                self._out.write(line + b"\n")
             except OSError:  # the caller has gone (a Ctrl-C) or stopped reading: nobody to
                 gone = True  # answer
 
@@ -195,10 +203,14 @@ class Daemon:
                     # own writer: a write blocked WRITE_TIMEOUT gives up on it.
                     self.connection.settimeout(WRITE_TIMEOUT)
                     lines = _Lines(self.wfile)
-                    answer = (daemon.answer(request, lines.feedback)
-                              if isinstance(request, dict)
-                              else {"error": "jumpctl daemon: a request is a JSON object"})
-                    lines.last(answer)
+                    answer = {"error": "jumpctl daemon: a request is a JSON object"}
+                    try:
+                        if isinstance(request, dict):
+                            answer = daemon.answer(request, lines.feedback)
+                    except Exception as error:  # noqa: BLE001 - the caller is told
+                        answer = {"error": f"jumpctl daemon: {type(error).__name__}: {error}"}
+                    finally:  # the writer ends, whatever answer() did
+                        lines.last(answer)
 
             class Server(socketserver.ThreadingUnixStreamServer):
                 daemon_threads = True  # close() does not wait for a caller's connection
@@ -235,8 +247,9 @@ class Daemon:
             except Exception as error:  # noqa: BLE001 - the caller gets it, the daemon serves on
                 return {"error": str(error) if isinstance(error, RuntimeError)
                         else f"jumpctl daemon: {type(error).__name__}: {error}"}
-        print(f"jumpctl daemon: jump of design {report['design']['design_id']}, exit {status}",
-              file=sys.stderr, flush=True)
+        with contextlib.suppress(OSError):  # the launcher's stderr gone: the answer stands
+            print(f"jumpctl daemon: jump of design {report['design']['design_id']}, exit "
+                  f"{status}", file=sys.stderr, flush=True)
         return {"exit": status, "report": report}
 
     def close(self) -> None:

@@ -34,7 +34,7 @@ from typing import Optional
 
 from jump_design_pkg import convert as design_convert
 from jump_design_pkg import quantities
-from jump_design_pkg.model import SIZINGS
+from jump_design_pkg.model import OPTIONAL_CONSTANTS, SIZINGS
 from jump_design_pkg.wire import LANDING_MODES
 from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
@@ -76,7 +76,6 @@ def design_request(args) -> ComputeDesign.Request:
             value = float(text)
         except ValueError:
             raise Refused(f"--set {name}: not a number: {text!r}") from None
-        from jump_design_pkg.model import OPTIONAL_CONSTANTS
         if value == 0.0 and _CONSTANT_FIELDS[name] in OPTIONAL_CONSTANTS:
             raise Refused(f"--set {name}: 0 cannot be asked for: a request's 0 takes the "
                           f"design node's own {name} (none unless its parameter sets one), "

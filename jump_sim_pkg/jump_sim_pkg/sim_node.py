@@ -63,6 +63,8 @@ LIVE_BATCH = 16  # [messages]
 FEEDBACK_PERIOD = 0.1  # [s] of wall time
 # How often a run's URDF held for a robot_state_publisher not yet discovered is offered again.
 DESCRIBER_RETRY = 1.0  # [s]
+# How long a robot_state_publisher may leave a URDF unanswered before the sim node says so [s].
+DESCRIBER_ANSWER_WAIT = 5.0  # [s]
 
 
 def _next_on_grid(now: float, period: float) -> float:
@@ -267,7 +269,9 @@ class SimNode(Node):
         self._description_pub = self._set_description = None
         self._description_trouble = ""  # why the last run's URDF did not reach its describer
         self._description_held: Optional[str] = None  # a URDF its describer has not got yet
-        self._description_lock = threading.Lock()  # held on the worker, sent on the executor
+        self._description_asked: Optional[tuple[Future, float]] = None  # (request, when [s])
+        # a run's URDF is held on the worker thread and sent from there or the retry timer
+        self._description_lock = threading.RLock()  # a done callback may come at once
         if self._describer:
             try:
                 self._set_description = self.create_client(
@@ -443,29 +447,38 @@ class SimNode(Node):
         self._send_description()
 
     def _send_description(self) -> None:
-        """Hand the URDF held on to the describer, where its service is there."""
-        with self._description_lock:
+        """Hand the URDF held on to the describer, where its service is there; and give up on
+        a request it has left unanswered for DESCRIBER_ANSWER_WAIT."""
+        with self._description_lock:  # one request at a time, in the order of the runs
+            if self._description_asked is not None:
+                future, asked = self._description_asked
+                if future.done():
+                    self._description_asked = None
+                elif time.monotonic() - asked > DESCRIBER_ANSWER_WAIT:
+                    self._set_description.remove_pending_request(future)
+                    self._description_asked = None
+                    self._description_trouble = (f"{self._describer} did not answer within "
+                                                 f"{DESCRIBER_ANSWER_WAIT:g} s")
             urdf = self._description_held
-            if urdf is None:
-                return
+            if urdf is None or self._description_asked is not None:
+                return  # nothing to send, or the next goes when this request is answered
             if not self._set_description.service_is_ready():
                 self._description_trouble = (
                     f"{self.resolve_service_name(self._set_description.srv_name)} not there: "
                     f"the robot of the last run is not described")
                 return
             self._description_held = None
-        request = SetParameters.Request(parameters=[
-            Parameter("robot_description", value=urdf).to_parameter_msg()])
-        self._set_description.call_async(request).add_done_callback(self._on_described)
+            future = self._set_description.call_async(SetParameters.Request(parameters=[
+                Parameter("robot_description", value=urdf).to_parameter_msg()]))
+            self._description_asked = (future, time.monotonic())
+            future.add_done_callback(self._on_described)
 
     def _on_described(self, future) -> None:
-        answer = future.result() if not future.cancelled() else None
-        if answer is None:
-            self._description_trouble = f"{self._describer} did not answer"
-            return
+        answer = future.result()
         refused = [result.reason for result in answer.results if not result.successful]
         self._description_trouble = (f"{self._describer} refused the run's URDF: {refused[0]}"
                                      if refused else "")
+        self._send_description()  # a later run's, held meanwhile
 
     def _on_goal(self, _goal) -> GoalResponse:
         # counted from acceptance to the end of _execute (both on the one executor thread), so

@@ -4,6 +4,7 @@ and how it writes to a caller."""
 import json
 import os
 import socket
+import socketserver
 import threading
 
 from jump_sim_pkg import daemon
@@ -43,20 +44,31 @@ def _read_lines(sock) -> list:
         return [json.loads(line) for line in lines]
 
 
-def test_a_caller_gets_its_feedback_in_order_then_the_answer_and_nothing_late():
+def _writer(sock):
+    """What the daemon's handler writes to, as socketserver gives it (sendall)."""
+    return socketserver._SocketWriter(sock)
+
+
+def _in_thread(target, *args) -> threading.Thread:
+    """target(*args) on a daemon thread: a test whose code hangs fails, and does not wait."""
+    thread = threading.Thread(target=target, args=args, daemon=True)
+    thread.start()
+    return thread
+
+
+def test_a_caller_gets_its_feedback_in_order_then_the_answer():
     ours, theirs = socket.socketpair()
     read = []
-    reader = threading.Thread(target=lambda: read.extend(_read_lines(theirs)))
-    reader.start()
-    out = ours.makefile("wb", buffering=0)
-    lines = daemon._Lines(out)
+    reader = _in_thread(lambda: read.extend(_read_lines(theirs)))
+    lines = daemon._Lines(_writer(ours))
     for phase in range(5):
         lines.feedback({"phase": phase})
-    lines.last({"exit": 0})
-    lines.feedback({"phase": 9})  # after the answer: dropped
-    out.close()
+    answered = _in_thread(lines.last, {"exit": 0})
+    answered.join(10.0)
+    assert not answered.is_alive()  # the writer ended with the answer
     ours.close()
     reader.join(10.0)
+    theirs.close()
     assert read == [{"feedback": {"phase": p}} for p in range(5)] + [{"exit": 0}]
 
 
@@ -65,24 +77,50 @@ def test_a_caller_that_stops_reading_never_holds_up_the_feedback_s_thread():
     # and verdicts go through: a caller whose socket is full (suspended, say) must not stop it
     ours, theirs = socket.socketpair()
     ours.settimeout(0.5)  # the handler's WRITE_TIMEOUT, shortened
-    out = ours.makefile("wb", buffering=0)
-    lines = daemon._Lines(out)
+    lines = daemon._Lines(_writer(ours))
     big = "x" * 100_000  # a few of these fill the socket's buffer
-    fed = threading.Thread(target=lambda: [lines.feedback({"pad": big}) for _ in range(1000)])
-    fed.start()
+    fed = _in_thread(lambda: [lines.feedback({"pad": big}) for _ in range(1000)])
     fed.join(10.0)
     assert not fed.is_alive()  # each call queued (or dropped) its line, none waited
-    answered = threading.Thread(target=lines.last, args=({"exit": 0},))
-    answered.start()
+    answered = _in_thread(lines.last, {"exit": 0})
     answered.join(10.0)
     assert not answered.is_alive()  # the blocked write gave up: the caller is given up on
-    out.close()
     ours.close()
     theirs.settimeout(5.0)
     said = b""
     while chunk := theirs.recv(1 << 20):
         said += chunk
-    # what got through is whole feedback lines from the start, at most FEEDBACK_HELD of them
+    theirs.close()
+    # whole feedback lines from the start, at most FEEDBACK_HELD of them, and no answer
     whole = said.split(b"\n")[:-1]
     assert 0 < len(whole) <= daemon.FEEDBACK_HELD
     assert all(json.loads(line) == {"feedback": {"pad": big}} for line in whole)
+
+
+def test_an_answer_cut_short_is_a_daemon_that_closed_without_one(tmp_path, monkeypatch):
+    # what a caller reads after its daemon gave up on writing to it: feedback, then a line
+    # with no end
+    monkeypatch.setenv("XDG_RUNTIME_DIR", str(tmp_path))
+    path = daemon.socket_path("/cut")
+    server = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    server.bind(path)
+    server.listen(1)
+
+    def serve() -> None:
+        conn, _ = server.accept()
+        with conn:
+            conn.makefile("rb").readline()  # the request
+            conn.sendall(b'{"feedback": {"phase": 1}}\n{"exit": 0, "rep')
+
+    serving = _in_thread(serve)
+    heard = []
+    try:
+        daemon.call("/cut", {"command": "ping"}, on_feedback=heard.append)
+    except RuntimeError as error:
+        assert "closed the connection without an answer" in str(error)
+    else:
+        raise AssertionError("a cut answer was taken")
+    finally:
+        serving.join(5.0)
+        server.close()
+    assert heard == [{"phase": 1}]
