@@ -18,6 +18,9 @@ from typing import Callable, Union
 import numpy as np
 import numpy.typing as npt
 
+from jump_design_pkg import quantities
+from jump_design_pkg.quantities import SIZINGS  # noqa: F401 - the model's name for them
+
 ArrayLike = Union[float, npt.ArrayLike]
 
 STANDARD_GRAVITY = 9.80665  # [m/s^2]
@@ -70,7 +73,7 @@ CONSTANT_DESCRIPTIONS: dict[str, str] = {
 
 # Constants whose 0 means "none" (no foot) rather than a value out of range; any other value
 # of theirs must lie in OPTIONAL_RANGES (the parameter descriptors take 0 too).
-OPTIONAL_CONSTANTS = ("k_foot",)
+OPTIONAL_CONSTANTS = quantities.OPTIONAL_CONSTANTS
 OPTIONAL_RANGES: dict[str, tuple[float, float]] = {"k_foot": (1e-9, 1e18)}  # [N/m]
 
 LEG_LENGTH_RANGE = (1e-6, 1e3)  # [m]
@@ -81,7 +84,6 @@ FORCE_MASS_RATE_RANGE = (1e-9, 1e12)  # [-]
 # How the leg diameter is chosen (ComputeDesign.srv SIZING_*): `paper`, eq. (13), P_buc =
 # k_loa m_b g; `strict`, the smallest d whose P_buc covers k_saf times the largest of the
 # design load, the stroke load (the push's) and the braked landing load (docs/model.md).
-SIZINGS = ("paper", "strict")
 STRICT_TOLERANCE = 1e-12  # relative change of d at which the strict sizing stops [-]
 STRICT_MAX_ITERATIONS = 200  # [-]
 # A load margin (P_buc over the load) below 1 by more than this breaks a limit [-]; rounding

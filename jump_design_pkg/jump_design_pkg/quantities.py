@@ -71,6 +71,13 @@ CONSTANTS = (
 # Unit of every JSON key of a design, constants included.
 UNITS: dict[str, str] = {q.key: q.unit for q in DESIGN + CONSTANTS}
 
+# The names of a design's and a run's settings, here with the table so that jumpctl's parser
+# needs neither numpy (the model) nor rclpy (the wire module), which re-export them.
+SIZINGS = ("paper", "strict")  # model.SIZINGS: how the leg is sized (index = the msg field)
+LANDING_MODES = ("brake", "locked", "none")  # the sim node's landing_mode values
+# Constants whose 0 means "none" (no foot) rather than a value out of range (model.py)
+OPTIONAL_CONSTANTS = ("k_foot",)
+
 
 def design_report(design, objective: int, design_id: str) -> dict:
     """A scalar model.Design as the flat JSON object jumpctl prints (SI units): its id, how m^

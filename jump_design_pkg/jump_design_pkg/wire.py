@@ -6,6 +6,7 @@ two stacks run side by side under two namespaces (`jumpctl up --namespace`, the 
 `namespace`). `/clock` and `/diagnostics` stay absolute, as ROS has them: one clock that
 `use_sim_time` nodes follow, one diagnostics topic that an aggregator reads."""
 
+from jump_design_pkg import quantities
 from jump_design_pkg.qos import (ACTION_REQUESTS, KEPT_RESULTS, KEPT_TRAJECTORIES, KEPT_VERDICTS,
                                  LATCHED_DESIGN, MARKERS, PHASE_EVENTS, RELIABLE_EVENTS,
                                  SENSOR_STATE)
@@ -59,7 +60,7 @@ NODE_PARAMETERS: dict[str, dict[str, type]] = {
     "sweep_node": {"workers": int, "scheduler": str},
 }
 # The sim node's landing_mode values (jump_sim_pkg.report.LANDING_NAMES; test_contract pins them).
-LANDING_MODES = ("brake", "locked", "none")
+LANDING_MODES = quantities.LANDING_MODES
 # Every node has rclpy's own too.
 COMMON_PARAMETERS: dict[str, type] = {"use_sim_time": bool,
                                       "start_type_description_service": bool}

@@ -32,10 +32,10 @@ import sys
 import time
 from typing import Optional
 
-from jump_design_pkg import convert as design_convert
+# Only what a call answered by jumpctl's daemon needs, at the top: the design library (numpy)
+# and rclpy cost such a call some 0.2 s of its 0.35 s, and are imported where they are used.
 from jump_design_pkg import quantities
-from jump_design_pkg.model import OPTIONAL_CONSTANTS, SIZINGS
-from jump_design_pkg.wire import LANDING_MODES
+from jump_design_pkg.quantities import LANDING_MODES, OPTIONAL_CONSTANTS, SIZINGS, UNITS
 from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
 
@@ -43,7 +43,7 @@ EXIT_OK, EXIT_FAILED, EXIT_REFUSED = 0, 1, 2
 DISCOVERY_WAIT = 1.0  # how long a running stack has to answer before one is started [s]
 START_WAIT = 20.0  # how long a started node may take to come up [s]
 
-_CONSTANT_FIELDS = {key: field for field, key in design_convert.CONSTANT_KEYS.items()}
+_CONSTANT_FIELDS = {q.key: q.field for q in quantities.CONSTANTS}  # JSON key -> msg field
 
 # Rows of the design table: (key, label)
 DESIGN_ROWS = [(q.key, q.label) for q in quantities.DESIGN]
@@ -93,12 +93,11 @@ def _format_table(rows: list[tuple[str, str, str]]) -> str:
 
 def design_table(design: dict) -> str:
     """A readable table of a design dict (the JSON keys) with units."""
-    rows = [(label, f"{design[key]:.6g}", design_convert.UNITS[key]) for key, label in DESIGN_ROWS]
+    rows = [(label, f"{design[key]:.6g}", UNITS[key]) for key, label in DESIGN_ROWS]
     rows.append(("m^ chosen by the service", str(design["mass_rate_optimal"]).lower(), ""))
     rows.append(("leg sizing", design["sizing"], ""))
     rows.append(("limits broken", ", ".join(design["limits_broken"]) or "none", ""))
-    rows += [(f"constant {key}", f"{design[key]:.6g}", design_convert.UNITS[key])
-             for key in design_convert.CONSTANT_KEYS.values()]
+    rows += [(f"constant {key}", f"{design[key]:.6g}", UNITS[key]) for key in _CONSTANT_FIELDS]
     return _format_table(rows)
 
 
@@ -155,6 +154,7 @@ def _namespace(args) -> str:
 
 
 def cmd_design(args) -> int:
+    from jump_design_pkg import convert as design_convert
     request = design_request(args)
     if args.service:
         from jump_design_pkg.client import DesignClient
@@ -176,6 +176,7 @@ def cmd_design(args) -> int:
 def cmd_export(args) -> int:
     """The designed robot as URDF and/or MJCF files in SI units (the design library, in this
     process, as `design` answers it)."""
+    from jump_design_pkg import convert as design_convert
     if args.urdf is None and args.mjcf is None:
         raise Refused("export: give --urdf FILE, --mjcf FILE or both")
     _check_out_file(args.urdf, ".urdf", "--urdf")
@@ -303,6 +304,7 @@ class LiveLine:
 def run_jump_call(client, args, on_state=None) -> tuple[int, dict]:
     """Design, simulate and judge one jump through a ready stack; (exit status, report).
     on_state(state dict), if given, gets the action's feedback as the jump runs."""
+    from jump_design_pkg import convert as design_convert
     response = call_design(client, design_request(args))
     from jump_sim_pkg.report import LANDING_NAMES
     landing = (SimSettings.LANDING_DEFAULT if args.landing is None
@@ -383,7 +385,6 @@ def cmd_jump(args) -> int:
                           f"{args.slow_motion!r}")
     _check_out_file(args.trajectory, ".csv", "--trajectory")
     _check_record(args.record)
-    namespace = _namespace(args)
     answer = None
     line = LiveLine()
     try:
@@ -392,8 +393,10 @@ def cmd_jump(args) -> int:
         if not (args.record or args.trajectory or os.environ.get("JUMPCTL_NO_DAEMON") == "1"):
             from jump_sim_pkg import daemon
             portable = {key: value for key, value in vars(args).items() if key != "func"}
-            answer = daemon.call(namespace, {"command": "jump", "args": portable},
-                                 on_feedback=line)
+            # the namespace as the daemon's socket is named, unchecked (rclpy's check costs
+            # the import of rclpy): a name that is none has no daemon, and is refused below
+            answer = daemon.call("/" + args.namespace.strip("/"),
+                                 {"command": "jump", "args": portable}, on_feedback=line)
         if answer is not None:  # `jumpctl up`'s daemon ran it
             if "refused" in answer:
                 raise Refused(answer["refused"])
@@ -401,7 +404,7 @@ def cmd_jump(args) -> int:
                 raise RuntimeError(answer["error"])
             status, report = answer["exit"], answer["report"]
         else:
-            status, report = _jump_here(args, namespace, line)
+            status, report = _jump_here(args, _namespace(args), line)
     finally:
         line.close()
     print(json.dumps(report, indent=2) if args.json else jump_table(report))
@@ -445,6 +448,8 @@ def _progress(total: int, label: str):
 
 def _check_record(path: Optional[str]) -> None:
     """Refuse a --record bag that cannot be written, before any work is done."""
+    if path is None:
+        return  # and the stack module, which imports rclpy, is left out
     from jump_sim_pkg.stack import check_record
     try:
         check_record(path)
@@ -488,6 +493,7 @@ def _check_out_folder(path: str, option: str = "--out") -> None:
 
 
 def cmd_sweep(args) -> int:
+    from jump_design_pkg import convert as design_convert
     import csv
     import os
     import pathlib
@@ -566,6 +572,7 @@ def _recorded_sweep(goal, points: list, args) -> list[dict]:
     too, on /jump/verdict), with everything the stack publishes meanwhile recorded (--record);
     the rows done as run_sweep gives them. A Ctrl-C cancels the goal."""
     import dataclasses
+    from jump_design_pkg import convert as design_convert
     from jump_design_pkg.client import full_names
     from jump_sim_pkg.client import StackClient
     from jump_sim_pkg.record import Recorder
