@@ -4,6 +4,7 @@ import contextlib
 import csv
 import json
 import os
+import sys
 import threading
 import time
 
@@ -575,6 +576,16 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client,
                   if line.startswith("jump ")]
         assert phases == ["crouched", "stroke", "flight", "landing", "settled"], served.stderr
         served = json.loads(served.stdout)
+        # a call the daemon answers needs neither numpy nor rclpy nor MuJoCo (most of its
+        # cost was their imports)
+        light = subprocess.run(
+            [sys.executable, "-c", "import sys; from jump_sim_pkg.jumpctl import main; "
+             "status = main(['jump', '--jump-rate', '0.92', '--leg-length', '0.1', '--json']); "
+             "print(sorted(m for m in ('numpy', 'rclpy', 'mujoco') if m in sys.modules), "
+             "file=sys.stderr); sys.exit(status)"], capture_output=True, text=True, timeout=60.0)
+        assert light.returncode == 0, light.stderr
+        assert light.stderr.splitlines()[-1] == "[]", light.stderr  # (rclpy: no daemon)
+        light = json.loads(light.stdout)
         assert served["verdict"]["h_max_rel_error"] == pytest.approx(
             stack_client.verdict(d.design_id).h_max_rel_error, abs=1e-12)
         time.sleep(1.5)  # the verdict's /diagnostics status and a summary reach the recorder
@@ -591,7 +602,7 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client,
         recorded: dict[str, list] = {}
         for message in read_ros2_messages(str(bag / "stack.mcap")):
             recorded.setdefault(message.channel.topic, []).append(message.ros_msg)
-        ids = [d.design_id, served["design"]["design_id"]]
+        ids = [d.design_id, served["design"]["design_id"], light["design"]["design_id"]]
         for topic in ("/jump/design", "/jump/result", "/jump/trajectory", "/jump/verdict"):
             assert [m.design_id for m in recorded.get(topic, [])] == ids, (
                 topic, {t: len(m) for t, m in recorded.items()})
