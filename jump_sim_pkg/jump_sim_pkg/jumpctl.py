@@ -33,7 +33,8 @@ import time
 from typing import Optional
 
 # Only what a call answered by jumpctl's daemon needs, at the top: the design library (numpy)
-# and rclpy cost such a call some 0.2 s of its 0.35 s, and are imported where they are used.
+# and rclpy are imported where they are used, as such a call needs neither and their imports
+# were most of its time (bench/bench_jump_cli.py).
 from jump_design_pkg import quantities
 from jump_design_pkg.quantities import LANDING_MODES, OPTIONAL_CONSTANTS, SIZINGS, UNITS
 from jump_msgs_defs.msg import JumpResult, JumpState, SimSettings

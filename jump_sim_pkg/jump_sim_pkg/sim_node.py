@@ -189,6 +189,87 @@ class _LiveStreams:
         return msg
 
 
+class _RobotDescription:
+    """Where each run's robot goes as URDF, for RViz and a recording: on robot_description, by
+    the sim node; or, where a robot_state_publisher owns that topic (the sim node's parameter
+    robot_state_publisher, its name), as that node's robot_description parameter, through its
+    set_parameters service: it then publishes the topic, and the robot's TF from joint_states.
+
+    One request at a time, in the order of the runs. A URDF is held while the describer is not
+    yet discovered (a launch starts them all at once) or still answering the one before, and
+    offered again every DESCRIBER_RETRY; a request left unanswered DESCRIBER_ANSWER_WAIT is
+    given up. `trouble` says why the last run's robot did not reach the describer."""
+
+    def __init__(self, node: Node, describer: str) -> None:
+        self._node = node
+        self._describer = describer
+        self.trouble = ""
+        self._held: Optional[str] = None  # a URDF the describer has not got yet
+        self._asked: Optional[tuple[Future, float]] = None  # the request out, and when [s]
+        # taken on the worker thread (a run starts) and the executor's (the retry timer, an
+        # answer); reentrant, as a done callback may come at once
+        self._lock = threading.RLock()
+        self._publisher = self._client = None
+        if describer:
+            try:
+                self._client = node.create_client(SetParameters, f"{describer}/set_parameters")
+            except InvalidServiceNameException as error:
+                raise ValueError(f"robot_state_publisher: {error}") from None
+            node.create_timer(DESCRIBER_RETRY, self._offer)
+            self.destination = f"to {describer}"  # for the node's status
+        else:
+            self._publisher = node.create_publisher(String, ROBOT_DESCRIPTION_TOPIC,
+                                                    ROBOT_DESCRIPTION_QOS)
+            self.destination = "published"
+
+    def where(self) -> str:
+        """The topic or service the URDFs go to, resolved."""
+        if self._publisher is not None:
+            return self._node.resolve_topic_name(ROBOT_DESCRIPTION_TOPIC)
+        return self._node.resolve_service_name(self._client.srv_name)
+
+    def send(self, urdf: str) -> None:
+        """A run's robot (not awaited: the describer parses it while the run starts; its
+        joint names are every run's)."""
+        if self._publisher is not None:
+            self._publisher.publish(String(data=urdf))
+            return
+        with self._lock:
+            self._held = urdf  # the newest run's: an older one held is passed over
+        self._offer()
+
+    def _offer(self) -> None:
+        """Hand the URDF held on to the describer, where its service is there and no request
+        is out; give up on a request left unanswered for DESCRIBER_ANSWER_WAIT."""
+        with self._lock:
+            if self._asked is not None:
+                future, asked = self._asked
+                if future.done():
+                    self._asked = None
+                elif time.monotonic() - asked > DESCRIBER_ANSWER_WAIT:
+                    self._client.remove_pending_request(future)
+                    self._asked = None
+                    self.trouble = (f"{self._describer} did not answer within "
+                                    f"{DESCRIBER_ANSWER_WAIT:g} s")
+            if self._held is None or self._asked is not None:
+                return  # nothing to send, or the next goes when this request is answered
+            if not self._client.service_is_ready():
+                self.trouble = (f"{self.where()} not there: the robot of the last run is not "
+                                f"described")
+                return
+            future = self._client.call_async(SetParameters.Request(parameters=[
+                Parameter("robot_description", value=self._held).to_parameter_msg()]))
+            self._held = None
+            self._asked = (future, time.monotonic())
+            future.add_done_callback(self._on_answer)
+
+    def _on_answer(self, future) -> None:
+        refused = [result.reason for result in future.result().results if not result.successful]
+        self.trouble = (f"{self._describer} refused the run's URDF: {refused[0]}" if refused
+                        else "")
+        self._offer()  # a later run's, held meanwhile
+
+
 @dataclasses.dataclass
 class _Run:
     """One queued MuJoCo run: a goal's (with its feedback, cancel check and result future)
@@ -263,27 +344,8 @@ class SimNode(Node):
         self._phase_pub = self.create_publisher(JumpState, PHASE_TOPIC, PHASE_QOS)
         self._clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, CLOCK_QOS)
         self._markers_pub = self.create_publisher(MarkerArray, MARKERS_TOPIC, MARKERS_QOS)
-        # robot_description has one publisher: this node's, or the robot_state_publisher's
-        # that it hands each run's URDF to (which then publishes the robot's TF too)
-        self._describer = self.get_parameter("robot_state_publisher").value
-        self._description_pub = self._set_description = None
-        self._description_trouble = ""  # why the last run's URDF did not reach its describer
-        self._description_held: Optional[str] = None  # a URDF its describer has not got yet
-        self._description_asked: Optional[tuple[Future, float]] = None  # (request, when [s])
-        # a run's URDF is held on the worker thread and sent from there or the retry timer
-        self._description_lock = threading.RLock()  # a done callback may come at once
-        if self._describer:
-            try:
-                self._set_description = self.create_client(
-                    SetParameters, f"{self._describer}/set_parameters")
-            except InvalidServiceNameException as error:
-                raise ValueError(f"robot_state_publisher: {error}") from None
-            # a run that starts before the describer is discovered (the first, as a launch
-            # starts them all at once) hands its URDF on once it is
-            self.create_timer(DESCRIBER_RETRY, self._send_description)
-        else:
-            self._description_pub = self.create_publisher(String, ROBOT_DESCRIPTION_TOPIC,
-                                                          ROBOT_DESCRIPTION_QOS)
+        self._description = _RobotDescription(self,
+                                              self.get_parameter("robot_state_publisher").value)
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RESULT_QOS)
         self._trajectory_pub = self.create_publisher(JumpTrajectory, TRAJECTORY_TOPIC,
                                                      TRAJECTORY_QOS)
@@ -303,23 +365,19 @@ class SimNode(Node):
                                     result_timeout=RESULT_KEPT_FOR, **ACTION_QOS)
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, DESIGN_QOS)
         topics = (STATE_TOPIC, PHASE_TOPIC, RESULT_TOPIC, TRAJECTORY_TOPIC, JOINT_STATES_TOPIC,
-                  CLOCK_TOPIC, MARKERS_TOPIC) + ((ROBOT_DESCRIPTION_TOPIC,) if self._description_pub
-                                                 else ())
+                  CLOCK_TOPIC, MARKERS_TOPIC)
         self.get_logger().info(f"serving {self.resolve_topic_name(SIMULATE_ACTION)}; publishing "
                                + ", ".join(map(self.resolve_topic_name, topics))
-                               + ("; each run's URDF to " + self.resolve_service_name(
-                                   self._set_description.srv_name)
-                                   if self._set_description else ""))
+                               + f"; each run's URDF on {self._description.where()}")
 
     def _status(self) -> tuple[int, str, dict]:
         """Its status every second: the runs since it started, by outcome, those queued, and
         the sim clock."""
         ran = dict(self._ran)  # one copy: the worker thread counts on meanwhile
-        trouble = self._description_trouble
+        trouble = self._description.trouble
         values = {"runs": sum(ran.values()), **ran, "queued": self._runs.qsize(),
                   "sim_clock": f"{self._sim_clock:.6f}",
-                  "robot_description": trouble or (f"to {self._describer}" if self._describer
-                                                   else "published")}
+                  "robot_description": trouble or self._description.destination}
         # a bug (the log says which), or the robot not where RViz looks for it
         level = diagnostics.WARN if ran.get("failed") or trouble else diagnostics.OK
         outcomes = ", ".join(f"{n} {name}" for name, n in sorted(ran.items()))
@@ -395,16 +453,17 @@ class SimNode(Node):
         streams = _LiveStreams(self, robot, design_id, offset,
                                LIVE_BATCH if config.real_time_factor == 0.0 else 1)
         rows: list[tuple] = []  # every sample, for the run's JumpTrajectory
-        self._describe(export.urdf(robot))
+        self._description.send(export.urdf(robot))
 
         live_feedback = feedback is not None and config.real_time_factor > 0.0
-        next_feedback = [time.monotonic() + FEEDBACK_PERIOD]  # [s] wall time
+        next_feedback = time.monotonic() + FEEDBACK_PERIOD  # [s] wall time
 
         def on_sample(sample: Sample) -> None:
+            nonlocal next_feedback
             rows.append(convert.trajectory_row(sample))
             streams.publish(sample)
-            if live_feedback and time.monotonic() >= next_feedback[0]:
-                next_feedback[0] = time.monotonic() + FEEDBACK_PERIOD
+            if live_feedback and time.monotonic() >= next_feedback:
+                next_feedback = time.monotonic() + FEEDBACK_PERIOD
                 feedback(convert.state_msg(sample, design_id,
                                            convert.stamp(offset + sample.time)))
 
@@ -434,51 +493,6 @@ class SimNode(Node):
             f"(predicted {design.predicted_h_max:.6g} m), {outcome.steps} steps of "
             f"{outcome.timestep:.3g} s in {outcome.wall_time:.3f} s wall; {outcome.message}")
         return result, trajectory
-
-    def _describe(self, urdf: str) -> None:
-        """The run's robot as URDF, for RViz and a recording: on robot_description, or as the
-        robot_description parameter of the robot_state_publisher that owns that topic (not
-        awaited: it parses the URDF while the run starts; its joint names are every run's)."""
-        if self._description_pub is not None:
-            self._description_pub.publish(String(data=urdf))
-            return
-        with self._description_lock:
-            self._description_held = urdf  # the newest run's: an older one is passed over
-        self._send_description()
-
-    def _send_description(self) -> None:
-        """Hand the URDF held on to the describer, where its service is there; and give up on
-        a request it has left unanswered for DESCRIBER_ANSWER_WAIT."""
-        with self._description_lock:  # one request at a time, in the order of the runs
-            if self._description_asked is not None:
-                future, asked = self._description_asked
-                if future.done():
-                    self._description_asked = None
-                elif time.monotonic() - asked > DESCRIBER_ANSWER_WAIT:
-                    self._set_description.remove_pending_request(future)
-                    self._description_asked = None
-                    self._description_trouble = (f"{self._describer} did not answer within "
-                                                 f"{DESCRIBER_ANSWER_WAIT:g} s")
-            urdf = self._description_held
-            if urdf is None or self._description_asked is not None:
-                return  # nothing to send, or the next goes when this request is answered
-            if not self._set_description.service_is_ready():
-                self._description_trouble = (
-                    f"{self.resolve_service_name(self._set_description.srv_name)} not there: "
-                    f"the robot of the last run is not described")
-                return
-            self._description_held = None
-            future = self._set_description.call_async(SetParameters.Request(parameters=[
-                Parameter("robot_description", value=urdf).to_parameter_msg()]))
-            self._description_asked = (future, time.monotonic())
-            future.add_done_callback(self._on_described)
-
-    def _on_described(self, future) -> None:
-        answer = future.result()
-        refused = [result.reason for result in answer.results if not result.successful]
-        self._description_trouble = (f"{self._describer} refused the run's URDF: {refused[0]}"
-                                     if refused else "")
-        self._send_description()  # a later run's, held meanwhile
 
     def _on_goal(self, _goal) -> GoalResponse:
         # counted from acceptance to the end of _execute (both on the one executor thread), so
