@@ -56,13 +56,17 @@ def _private_folder() -> Optional[str]:
 
 def socket_path(namespace: str) -> Optional[str]:
     """The socket of the daemon of the stack in this ROS domain and `namespace`, in this
-    user's private folder (None where there is none). Namespace characters are letters,
-    digits, _ and /: `%` for `/` keeps every namespace's name its own."""
+    user's private folder (None where there is none). The namespace is taken as
+    jump_design_pkg.client.full_namespace writes it (`a/b`, `/a/b/` are `/a/b`, `` the root),
+    unchecked: rclpy's check would cost a jumpctl call the import of rclpy, and a name that is
+    no namespace has no daemon. Namespace characters are letters, digits, _ and /: `%` for `/`
+    keeps every namespace's name its own."""
     folder = _private_folder()
     if folder is None:
         return None
     domain = os.environ.get("ROS_DOMAIN_ID") or "0"
-    return os.path.join(folder, f"{domain}{namespace.rstrip('/').replace('/', '%')}.sock")
+    name = namespace.strip("/").replace("/", "%")
+    return os.path.join(folder, f"{domain}{'%' if name else ''}{name}.sock")
 
 
 def _same_user(conn: socket.socket) -> bool:

@@ -394,10 +394,9 @@ def cmd_jump(args) -> int:
         if not (args.record or args.trajectory or os.environ.get("JUMPCTL_NO_DAEMON") == "1"):
             from jump_sim_pkg import daemon
             portable = {key: value for key, value in vars(args).items() if key != "func"}
-            # the namespace as the daemon's socket is named, unchecked (rclpy's check costs
-            # the import of rclpy): a name that is none has no daemon, and is refused below
-            answer = daemon.call("/" + args.namespace.strip("/"),
-                                 {"command": "jump", "args": portable}, on_feedback=line)
+            # a name that is no namespace has no daemon, and is refused below
+            answer = daemon.call(args.namespace, {"command": "jump", "args": portable},
+                                 on_feedback=line)
         if answer is not None:  # `jumpctl up`'s daemon ran it
             if "refused" in answer:
                 raise Refused(answer["refused"])

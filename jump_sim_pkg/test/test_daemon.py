@@ -15,6 +15,9 @@ def test_each_namespace_has_a_socket_of_its_own(tmp_path, monkeypatch):
     monkeypatch.setenv("ROS_DOMAIN_ID", "7")
     names = [daemon.socket_path(ns) for ns in ("/", "/root", "/a/b", "/a_b", "/a")]
     assert len(set(names)) == len(names), names
+    # a namespace as jumpctl is given it, and as full_namespace writes it: one socket
+    assert daemon.socket_path("") == daemon.socket_path("/")
+    assert daemon.socket_path("a/b") == daemon.socket_path("/a/b/") == daemon.socket_path("/a/b")
     assert all(os.path.dirname(name) == str(tmp_path / "jump-stack") for name in names)
     assert oct((tmp_path / "jump-stack").stat().st_mode & 0o777) == "0o700"
 
