@@ -2,10 +2,35 @@
 
 import subprocess
 import tempfile
+import time
 
 import pytest
 
 from jump_sim_pkg.stack import Stack
+
+
+# [s] for any event a test waits on: a loaded 2-core machine (a second `make test` beside this
+# one) has taken over 10 s for what a quiet one does in 1; a test that passes waits far less.
+DEADLINE = 60.0
+POLL = 0.02  # [s]
+
+
+def wait_until(ready, timeout: float = DEADLINE) -> bool:
+    """Look at ready() every POLL until it is true or timeout passes; its last answer."""
+    deadline = time.monotonic() + timeout
+    while not ready():
+        if time.monotonic() >= deadline:
+            return bool(ready())
+        time.sleep(POLL)
+    return True
+
+
+def wait_matched(*subscriptions, timeout: float = DEADLINE) -> None:
+    """Every subscription matched with a publisher of its topic (the event that the old
+    'let the subscriptions match' sleeps only hoped for)."""
+    assert wait_until(lambda: all(s.get_publisher_count() > 0 for s in subscriptions),
+                      timeout), [s.topic_name for s in subscriptions
+                                 if s.get_publisher_count() == 0]
 
 
 @pytest.hookimpl(hookwrapper=True)

@@ -10,10 +10,10 @@ import time
 
 import pytest
 
-from conftest import run_jumpctl
+from conftest import DEADLINE, run_jumpctl, wait_matched, wait_until
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-READY = 30.0  # [s]
+READY = 60.0  # [s] (a loaded 2-core machine)
 
 
 def _children(pid: int) -> list[int]:
@@ -44,8 +44,8 @@ def test_nodes_die_with_a_launcher_killed_by_sigkill(stack_client):
                              stderr=subprocess.DEVNULL)
     try:
         up.send_signal(signal.SIGKILL)
-        up.wait(timeout=10)
-        deadline = time.monotonic() + 10.0
+        up.wait(timeout=60)
+        deadline = time.monotonic() + 60.0
         while any(_alive(pid) for pid in children) and time.monotonic() < deadline:
             time.sleep(0.1)
         assert not [pid for pid in children if _alive(pid)], "orphaned nodes"
@@ -61,8 +61,8 @@ def test_ctrl_c_to_the_process_group_stops_the_stack_without_a_traceback(stack_c
     up, children = _start_up(stack_client, stdout=log, stderr=subprocess.STDOUT)
     try:
         os.killpg(up.pid, signal.SIGINT)  # what a terminal's Ctrl-C does
-        assert up.wait(timeout=15) == 0
-        deadline = time.monotonic() + 10.0
+        assert up.wait(timeout=60) == 0
+        deadline = time.monotonic() + 60.0
         while any(_alive(pid) for pid in children) and time.monotonic() < deadline:
             time.sleep(0.1)
         assert not [pid for pid in children if _alive(pid)]
@@ -85,7 +85,7 @@ def test_a_second_stack_in_the_same_domain_is_refused_naming_the_running_one(sta
     # node only after 2-3 s, and this test is about the refusal, not the look's length
     second = subprocess.Popen([str(ROOT / "jumpctl"), "up"], stdout=subprocess.PIPE,
                               stderr=subprocess.PIPE, text=True, start_new_session=True,
-                              env=dict(os.environ, JUMP_STACK_PROBE="15"))
+                              env=dict(os.environ, JUMP_STACK_PROBE="45"))
     try:
         stdout, stderr = second.communicate(timeout=60)
     finally:
@@ -151,17 +151,18 @@ def test_a_client_gives_up_on_a_run_whose_sim_node_was_killed(start_stack, stack
     assert stack_client.stack_ready(READY)
     design = stack_client.design(ComputeDesign.Request(jump_rate=0.92, leg_length=1.0,
                                                        mass_rate=1.9)).design
-    answer = []
-    caller = threading.Thread(target=lambda: answer.append(
-        stack_client.simulate(design, SimSettings(), timeout_sec=120.0)))
+    answer, states = [], []
+    caller = threading.Thread(target=lambda: answer.append(stack_client.simulate(
+        design, SimSettings(), timeout_sec=600.0, on_feedback=states.append)))
     caller.start()
-    time.sleep(2.0)  # under way, paced at a twentieth of real time
+    assert wait_until(lambda: states)  # under way, paced at a twentieth of real time
     stack.processes["sim_node"].kill()
-    killed = time.monotonic()
-    caller.join(30.0)
+    caller.join(DEADLINE)
+    # given up on the monitor's word (its 3 s) or on the server's leaving the graph (3 s),
+    # whichever comes first, and not on its own 600 s
     assert answer == [None], answer
-    assert time.monotonic() - killed < 3.0 + 2.0  # the monitor's timeout and a margin
-    assert "gone" in stack_client.last_failure, stack_client.last_failure
+    failure = stack_client.last_failure
+    assert "the run is gone: MISSING" in failure or "left the ROS graph" in failure, failure
 
 
 def test_a_slow_healthy_run_is_not_reported_missing(start_stack, stack_client):
@@ -173,14 +174,14 @@ def test_a_slow_healthy_run_is_not_reported_missing(start_stack, stack_client):
                         "monitor_node": {"result_timeout": 1.5}})
     assert stack_client.stack_ready(READY)
     verdicts = []
-    stack_client.node.create_subscription(JumpVerdict, VERDICT_TOPIC, verdicts.append,
-                                          VERDICT_QOS)
+    wait_matched(stack_client.node.create_subscription(JumpVerdict, VERDICT_TOPIC,
+                                                       verdicts.append, VERDICT_QOS))
     design = stack_client.design(ComputeDesign.Request(jump_rate=0.92, leg_length=1.0,
                                                        mass_rate=1.9)).design
     # its rise alone takes 1.7 s of wall time at a quarter of real time: longer than 1.5 s
     result = stack_client.simulate(design, SimSettings(landing_mode=SimSettings.LANDING_NONE))
     assert result is not None and result.success, stack_client.last_failure
-    verdict = stack_client.verdict(design.design_id, timeout_sec=10.0)
+    verdict = stack_client.verdict(design.design_id, timeout_sec=DEADLINE)
     assert verdict is not None and verdict.passed, verdict
     ours = [v for v in verdicts if v.design_id == design.design_id]
     assert ours and not any(v.missing for v in ours), [v.reason for v in ours]
@@ -210,7 +211,8 @@ def test_64_goals_at_once_through_one_client_are_all_answered_and_judged(start_s
     lost = [design_id for design_id, result in answers if result is None]
     assert not lost, (len(lost), stack_client.last_failure)
     assert all(result.success for _, result in answers)
-    verdicts = [stack_client.verdict(design_id, timeout_sec=10.0) for design_id, _ in answers]
+    verdicts = [stack_client.verdict(design_id, timeout_sec=DEADLINE)
+                for design_id, _ in answers]
     assert all(v is not None and v.passed for v in verdicts), [
         (design_id, v and v.reason) for (design_id, _), v in zip(answers, verdicts)
         if v is None or not v.passed]

@@ -8,7 +8,7 @@ import pytest
 
 from conftest import run_jumpctl
 
-READY = 30.0  # [s]
+READY = 60.0  # [s] (a loaded 2-core machine)
 
 
 def test_a_passing_sweep_writes_one_csv_row_per_design_with_units_and_exits_0(tmp_path):

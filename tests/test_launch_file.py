@@ -125,7 +125,7 @@ def test_jumpctl_up_refuses_a_bad_params_file_before_it_starts_anything(tmp_path
 
     bad = tmp_path / "bad.yaml"
     bad.write_text("sim_node:\n  ros__parameters: {landing_mode: soft}\n")
-    refused = run_jumpctl("up", "--params-file", str(bad), timeout=30.0)
+    refused = run_jumpctl("up", "--params-file", str(bad), timeout=60.0)
     assert refused.returncode == 2 and "landing_mode" in refused.stderr, refused.stderr
-    missing = run_jumpctl("up", "--params-file", str(tmp_path / "none.yaml"), timeout=30.0)
+    missing = run_jumpctl("up", "--params-file", str(tmp_path / "none.yaml"), timeout=60.0)
     assert missing.returncode == 2 and "none.yaml" in missing.stderr, missing.stderr

@@ -2,16 +2,15 @@
 stack is relative, so each stack's clients, monitor and recordings see that stack alone."""
 
 import json
-import time
 
 from jump_design_pkg.qos import KEPT_RESULTS
 from jump_msgs_defs.msg import JumpResult, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
 from jump_sim_pkg.client import StackClient
 
-from conftest import run_jumpctl
+from conftest import run_jumpctl, wait_matched, wait_until
 
-READY = 30.0  # [s] for six fresh node processes to be discovered
+READY = 60.0  # [s] for six fresh node processes to be discovered, on a loaded machine
 
 
 def test_two_stacks_in_two_namespaces_answer_each_its_own(start_stack):
@@ -21,13 +20,13 @@ def test_two_stacks_in_two_namespaces_answer_each_its_own(start_stack):
             StackClient("right_client", namespace="/right") as right:
         assert left.stack_ready(READY) and right.stack_ready(READY)
         heard = {"left": [], "right": [], "root": []}
-        for name, client, topic in (("left", left, "jump/result"),
-                                    ("right", right, "jump/result"),
-                                    ("root", left, "/jump/result")):
-            client.node.create_subscription(JumpResult, topic,
-                                            lambda msg, name=name: heard[name].append(msg),
-                                            KEPT_RESULTS)
-        time.sleep(1.0)
+        subscriptions = {
+            name: client.node.create_subscription(
+                JumpResult, topic, lambda msg, name=name: heard[name].append(msg), KEPT_RESULTS)
+            for name, client, topic in (("left", left, "jump/result"),
+                                        ("right", right, "jump/result"),
+                                        ("root", left, "/jump/result"))}
+        wait_matched(subscriptions["left"], subscriptions["right"])  # the root has no publisher
         design = left.design(ComputeDesign.Request(jump_rate=0.92, leg_length=0.1,
                                                    mass_rate=1.9))
         assert design.success, design.message
@@ -41,9 +40,7 @@ def test_two_stacks_in_two_namespaces_answer_each_its_own(start_stack):
         assert run.returncode == 0, run.stderr
         right_id = json.loads(run.stdout)["design"]["design_id"]
         assert right.verdict(right_id) is not None
-        deadline = time.monotonic() + 5.0
-        while time.monotonic() < deadline and not (heard["left"] and heard["right"]):
-            time.sleep(0.05)
+        assert wait_until(lambda: heard["left"] and heard["right"])
         assert [r.design_id for r in heard["left"]] == [design.design.design_id]
         assert [r.design_id for r in heard["right"]] == [right_id]
         assert heard["root"] == []  # nothing of either stack in the root namespace

@@ -14,7 +14,7 @@ from jump_sim_pkg.record import TOPICS, type_name
 
 from conftest import run_jumpctl
 
-READY = 30.0  # [s]
+READY = 60.0  # [s] (a loaded 2-core machine)
 JUMP = ("jump", "--jump-rate", "0.92", "--leg-length", "0.1", "--mass-rate", "1.9")
 
 
@@ -89,12 +89,15 @@ def test_a_recorded_jump_reads_back_with_an_independent_reader(start_stack, stac
     # stamped as received, in the order they came
     received = [m.log_time_ns for m in read_ros2_messages(str(bag / "jump.mcap"),
                                                           log_time_order=False)]
-    assert len(received) > 100 and received == sorted(received) and received[0] > 0
+    # every message of the bag, whatever share of the best-effort streams a loaded machine
+    # let through
+    assert len(received) == sum(len(found) for found in messages.values())
+    assert received == sorted(received) and received[0] > 0
 
 
 def test_a_recording_never_overwrites_a_bag(tmp_path):
     (tmp_path / "taken").mkdir()
-    refused = run_jumpctl(*JUMP, "--record", str(tmp_path / "taken"), timeout=30.0)
+    refused = run_jumpctl(*JUMP, "--record", str(tmp_path / "taken"), timeout=60.0)
     assert refused.returncode == 2 and "exists already" in refused.stderr, refused.stderr
-    nowhere = run_jumpctl(*JUMP, "--record", str(tmp_path / "no" / "bag"), timeout=30.0)
+    nowhere = run_jumpctl(*JUMP, "--record", str(tmp_path / "no" / "bag"), timeout=60.0)
     assert nowhere.returncode == 2 and "does not exist" in nowhere.stderr, nowhere.stderr

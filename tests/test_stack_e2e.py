@@ -26,9 +26,9 @@ from mcap_ros2.reader import read_ros2_messages
 
 from jump_sim_pkg import convert
 
-from conftest import run_jumpctl
+from conftest import DEADLINE, run_jumpctl, wait_matched, wait_until
 
-READY = 30.0  # [s] for three fresh node processes to be discovered
+READY = 60.0  # [s] for three fresh node processes to be discovered, on a loaded machine
 
 
 def design(client, l=0.1, j_hat=0.92, m_hat=1.9):
@@ -58,13 +58,14 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
     assert stack_client.stack_ready(READY)
     states, joints, diagnostics, clocks, trajectories = [], [], [], [], []
     node = stack_client.node
-    node.create_subscription(JumpState, "/jump/state", states.append, SENSOR_STATE)
-    node.create_subscription(JumpTrajectory, "/jump/trajectory", trajectories.append,
-                             KEPT_TRAJECTORIES)
-    node.create_subscription(Clock, "/clock", clocks.append, SENSOR_STATE)
-    node.create_subscription(JointState, "/joint_states", joints.append, SENSOR_STATE)
-    node.create_subscription(DiagnosticArray, "/diagnostics", diagnostics.append, RELIABLE_EVENTS)
-    time.sleep(1.0)  # let the new subscriptions match
+    wait_matched(
+        node.create_subscription(JumpState, "/jump/state", states.append, SENSOR_STATE),
+        node.create_subscription(JumpTrajectory, "/jump/trajectory", trajectories.append,
+                                 KEPT_TRAJECTORIES),
+        node.create_subscription(Clock, "/clock", clocks.append, SENSOR_STATE),
+        node.create_subscription(JointState, "/joint_states", joints.append, SENSOR_STATE),
+        node.create_subscription(DiagnosticArray, "/diagnostics", diagnostics.append,
+                                 RELIABLE_EVENTS))
     d = design(stack_client)
     result = stack_client.simulate(d, SimSettings(), include_trajectory=True)
     assert result.success, result.message
@@ -117,18 +118,21 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
     def ours():
         return [s for array in diagnostics for s in array.status if s.hardware_id == d.design_id]
 
-    deadline = time.monotonic() + 5.0
-    while not ours() and time.monotonic() < deadline:
-        time.sleep(0.05)
+    assert wait_until(ours)
     # the leg passes the jump but not the landing: WARN, with the figures; said once
     assert [s.level for s in ours()] == [DiagnosticStatus.WARN]
     assert any(kv.key == "h_max_rel_error" for kv in ours()[0].values)
     # and the monitor's summary, every second, jump or no jump, at the last verdict's level
-    time.sleep(2.5)
-    summaries = [(s, array.header.stamp.sec + 1e-9 * array.header.stamp.nanosec)
-                 for array in diagnostics for s in array.status
-                 if s.name == "monitor_node: summary"]
-    after = [(s, t) for s, t in summaries if f"last: design {d.design_id}" in s.message]
+    def summaries():
+        return [(s, array.header.stamp.sec + 1e-9 * array.header.stamp.nanosec)
+                for array in list(diagnostics) for s in array.status
+                if s.name == "monitor_node: summary"]
+
+    def after():
+        return [(s, t) for s, t in summaries() if f"last: design {d.design_id}" in s.message]
+
+    assert wait_until(lambda: len(after()) >= 2), [s.message for s, _ in summaries()]
+    summaries, after = summaries(), after()
     assert len(after) >= 2, [s.message for s, _ in summaries]
     assert all(s.level == DiagnosticStatus.WARN for s, _ in after)
     assert {kv.key: kv.value for kv in after[-1][0].values}["judged"] == "1"
@@ -163,11 +167,10 @@ def test_joint_states_at_a_rate_of_their_own(start_stack, stack_client):
     start_stack(params={"sim_node": {"publish_rate": 1000.0, "joint_state_rate": 50.0}})
     assert stack_client.stack_ready(READY)
     states, joints = [], []
-    stack_client.node.create_subscription(JumpState, "/jump/state", states.append,
-                                          SENSOR_STATE)
-    stack_client.node.create_subscription(JointState, "/joint_states", joints.append,
-                                          SENSOR_STATE)
-    time.sleep(1.0)  # let the new subscriptions match
+    wait_matched(stack_client.node.create_subscription(JumpState, "/jump/state", states.append,
+                                                       SENSOR_STATE),
+                 stack_client.node.create_subscription(JointState, "/joint_states",
+                                                       joints.append, SENSOR_STATE))
     result = stack_client.simulate(design(stack_client), SimSettings())
     assert result.success, result.message
     stamp = lambda msg: msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec  # noqa: E731
@@ -184,23 +187,18 @@ def test_a_python_subscriber_gets_every_sample_of_every_jump_of_a_burst(start_st
     start_stack()
     assert stack_client.stack_ready(READY)
     trajectories = []
-    stack_client.node.create_subscription(JumpTrajectory, "/jump/trajectory",
-                                          trajectories.append, KEPT_TRAJECTORIES)
-    time.sleep(1.0)
+    wait_matched(stack_client.node.create_subscription(JumpTrajectory, "/jump/trajectory",
+                                                       trajectories.append, KEPT_TRAJECTORIES))
     designs = [design(stack_client, l=0.02 + 0.001 * k) for k in range(30)]
     goals = [stack_client._action.send_goal_async(SimulateJump.Goal(
         design=d, settings=SimSettings(), include_trajectory=k % 2 == 0))
         for k, d in enumerate(designs)]
-    deadline = time.monotonic() + 60.0
-    while not all(goal.done() for goal in goals) and time.monotonic() < deadline:
-        time.sleep(0.01)
+    assert wait_until(lambda: all(goal.done() for goal in goals))
     results = [goal.result().get_result_async() for goal in goals]
-    while not all(r.done() for r in results) and time.monotonic() < deadline:
-        time.sleep(0.01)
+    assert wait_until(lambda: all(r.done() for r in results))
     answers = [r.result().result for r in results]
     assert all(a.success for a in answers), [a.message for a in answers]
-    while len(trajectories) < 30 and time.monotonic() < deadline:
-        time.sleep(0.01)
+    assert wait_until(lambda: len(trajectories) >= 30)
     by_id = {t.design_id: t for t in trajectories}
     assert sorted(by_id) == sorted(d.design_id for d in designs)
     for k, answer in enumerate(answers):
@@ -218,19 +216,18 @@ def test_a_stream_subscribed_during_a_run_is_published_from_then_on(start_stack,
     start_stack(params={"sim_node": {"real_time_factor": 0.5}})  # a 1 m jump takes 3 s
     assert stack_client.stack_ready(READY)
     d = design(stack_client, l=1.0)
-    goal = stack_client._action.send_goal_async(SimulateJump.Goal(design=d,
-                                                                  settings=SimSettings()))
-    time.sleep(1.0)  # the run is under way, nobody reads its state
+    phases = []
+    goal = stack_client._action.send_goal_async(
+        SimulateJump.Goal(design=d, settings=SimSettings()),
+        feedback_callback=lambda msg: phases.append(msg.feedback.state.phase))
+    # the run is under way, nobody reads its state
+    assert wait_until(lambda: JumpState.PHASE_STROKE in phases)
     states = []
     stack_client.node.create_subscription(JumpState, "/jump/state", states.append,
                                           SENSOR_STATE)
-    deadline = time.monotonic() + 10.0
-    while not goal.done() and time.monotonic() < deadline:
-        time.sleep(0.01)
+    assert wait_until(goal.done)
     ended = goal.result().get_result_async()
-    deadline = time.monotonic() + 30.0
-    while not ended.done() and time.monotonic() < deadline:
-        time.sleep(0.05)
+    assert wait_until(ended.done)
     result = ended.result().result
     assert result.success, result.message
     ours = [s for s in states if s.design_id == d.design_id]
@@ -293,17 +290,18 @@ def test_cancel_half_way(start_stack, stack_client):
     assert stack_client.stack_ready(READY)
     d = design(stack_client, l=1.0)
     action = stack_client._action
-    goal = action.send_goal_async(SimulateJump.Goal(design=d, settings=SimSettings()))
-    deadline = time.monotonic() + 10.0
-    while not goal.done() and time.monotonic() < deadline:
-        time.sleep(0.01)
+    phases = []
+    goal = action.send_goal_async(
+        SimulateJump.Goal(design=d, settings=SimSettings()),
+        feedback_callback=lambda msg: phases.append(msg.feedback.state.phase))
+    assert wait_until(goal.done)
     handle = goal.result()
-    time.sleep(0.5)  # half way up the stroke, in real time
+    assert wait_until(lambda: JumpState.PHASE_STROKE in phases)  # up the stroke, in real time
     handle.cancel_goal_async()
     done = threading.Event()
     result_future = handle.get_result_async()
     result_future.add_done_callback(lambda _: done.set())
-    assert done.wait(10.0)
+    assert done.wait(DEADLINE)
     result = result_future.result().result
     assert result.result.status == JumpResult.STATUS_CANCELLED
     assert result.result.steps > 0
@@ -315,10 +313,12 @@ def test_goals_queue_in_order_and_the_node_answers_while_they_run(start_stack, s
     # cancelled before it starts, and the node serves a parameter request meanwhile.
     start_stack(params={"sim_node": {"real_time_factor": 1.0, "publish_rate": 100.0}})
     assert stack_client.stack_ready(READY)
-    d = design(stack_client, l=0.1)  # 0.24 s of sim time to the apex
+    # 0.8 s of sim time to the apex, paced: the first run is still under way when the
+    # parameter answer comes, however loaded the machine
+    d = design(stack_client, l=1.0)
     settings = SimSettings(landing_mode=SimSettings.LANDING_NONE)
     parameters = stack_client.node.create_client(GetParameters, "/sim_node/get_parameters")
-    assert parameters.wait_for_service(timeout_sec=10.0)
+    assert parameters.wait_for_service(timeout_sec=DEADLINE)
 
     def publish_rate(timeout: float):
         answer = parameters.call_async(GetParameters.Request(names=["publish_rate"]))
@@ -332,9 +332,7 @@ def test_goals_queue_in_order_and_the_node_answers_while_they_run(start_stack, s
     assert publish_rate(10.0) == 100.0 or publish_rate(10.0) == 100.0
     goals = [stack_client._action.send_goal_async(SimulateJump.Goal(design=d, settings=settings))
              for _ in range(6)]
-    deadline = time.monotonic() + 10.0
-    while not all(goal.done() for goal in goals) and time.monotonic() < deadline:
-        time.sleep(0.01)
+    assert wait_until(lambda: all(goal.done() for goal in goals))
     handles = [goal.result() for goal in goals]
     assert all(handle.accepted for handle in handles)
     results = [handle.get_result_async() for handle in handles]
@@ -344,9 +342,7 @@ def test_goals_queue_in_order_and_the_node_answers_while_they_run(start_stack, s
     handles[4].cancel_goal_async()
     assert publish_rate(10.0) == 100.0
     assert not results[0].done(), "the parameter answer waited for the first run"
-    deadline = time.monotonic() + 30.0
-    while not all(result.done() for result in results) and time.monotonic() < deadline:
-        time.sleep(0.01)
+    assert wait_until(lambda: all(result.done() for result in results))
     runs = [result.result().result.result for result in results]
     assert [run.status for run in runs] == [JumpResult.STATUS_OK] * 4 + [
         JumpResult.STATUS_CANCELLED, JumpResult.STATUS_OK]
@@ -365,15 +361,30 @@ def test_goals_queue_in_order_and_the_node_answers_while_they_run(start_stack, s
         assert abs((ended[b] - ended[a]) - since) < 1e-6, (a, b, ended, since)
 
 
+def _monitor_awaits_a_run(stack_client):
+    """A function that is true once the monitor's summary says it awaits a run's result."""
+    summaries = []
+    wait_matched(stack_client.node.create_subscription(
+        DiagnosticArray, "/diagnostics",
+        lambda array: summaries.extend(s for s in array.status
+                                       if s.name == "monitor_node: summary"),
+        RELIABLE_EVENTS))
+    return lambda: any({kv.key: kv.value for kv in s.values}.get("awaited", "0") != "0"
+                       for s in list(summaries))
+
+
 def test_killed_sim_node_leaves_a_missing_verdict(start_stack, stack_client):
-    stack = start_stack(params={"sim_node": {"real_time_factor": 1.0},
+    # at a fifth of real time the 1 m jump takes 7 s: the monitor's summary, once a second,
+    # says it awaits the run well before the run is over
+    stack = start_stack(params={"sim_node": {"real_time_factor": 0.2},
                                 "monitor_node": {"result_timeout": 1.5}})
     assert stack_client.stack_ready(READY)
+    awaited = _monitor_awaits_a_run(stack_client)
     d = design(stack_client, l=1.0)
     stack_client._action.send_goal_async(SimulateJump.Goal(design=d, settings=SimSettings()))
-    time.sleep(1.0)  # the run is under way (real time)
+    assert wait_until(awaited)  # the run is under way (real time), and the monitor knows it
     stack.processes["sim_node"].kill()
-    verdict = stack_client.verdict(d.design_id, timeout_sec=15.0)
+    verdict = stack_client.verdict(d.design_id, timeout_sec=DEADLINE)
     assert verdict is not None, "the monitor reported nothing"
     assert verdict.missing and not verdict.passed
     assert "MISSING" in verdict.reason
@@ -392,19 +403,22 @@ def test_a_monitor_started_during_a_run_reports_it_missing_and_judges_the_runs_b
     earlier = design(stack_client, l=0.01)  # runs to its end with no monitor anywhere
     assert stack_client.simulate(earlier, SimSettings()).success
     d = design(stack_client, l=1.0)
-    stack_client._action.send_goal_async(SimulateJump.Goal(design=d, settings=SimSettings()))
-    time.sleep(0.3)  # the run is under way
+    phases = []
+    stack_client._action.send_goal_async(
+        SimulateJump.Goal(design=d, settings=SimSettings()),
+        feedback_callback=lambda msg: phases.append(msg.feedback.state.phase))
+    assert wait_until(lambda: phases)  # the run is under way
     start_stack(nodes=("monitor_node",), params={"monitor_node": {"result_timeout": 1.5}})
     assert stack_client.wait_for_monitor(READY)
     # That is this client's discovery of the monitor; the sim node's, which brings the kept
-    # phase events over, runs on its own: 0.5 s was once too short on a fresh CI machine.
-    time.sleep(3.0)
+    # phase events over, runs on its own: the monitor says when it has them.
+    assert wait_until(_monitor_awaits_a_run(stack_client))
     stack.processes["sim_node"].kill()
-    verdict = stack_client.verdict(d.design_id, timeout_sec=15.0)
+    verdict = stack_client.verdict(d.design_id, timeout_sec=DEADLINE)
     assert verdict is not None and verdict.missing and not verdict.passed, verdict
     # The earlier run's phase events and result reached the monitor with this run's (both
     # kept): it judged that run from its result, and did not report it missing.
-    kept = stack_client.verdict(earlier.design_id, timeout_sec=5.0)
+    kept = stack_client.verdict(earlier.design_id, timeout_sec=DEADLINE)
     assert kept is not None and kept.passed and not kept.missing, kept
 
 
@@ -413,7 +427,7 @@ def test_auto_mode_simulates_every_design(start_stack, stack_client):
                         "monitor_node": {"expect_every_design": True}})
     assert stack_client.stack_ready(READY)
     d = design(stack_client, l=0.05, j_hat=1.5, m_hat=1.0)
-    verdict = stack_client.verdict(d.design_id, timeout_sec=30.0)
+    verdict = stack_client.verdict(d.design_id, timeout_sec=DEADLINE)
     assert verdict is not None and verdict.passed, verdict
 
 
@@ -471,9 +485,10 @@ def test_a_leg_that_buckles_in_the_push_leads_the_verdict_and_fails_strict(start
     start_stack()
     assert stack_client.stack_ready(READY)
     diagnostics = []
-    stack_client.node.create_subscription(DiagnosticArray, "/diagnostics",
-                                          lambda msg: diagnostics.extend(msg.status),
-                                          RELIABLE_EVENTS)
+    # matched before the jump: /diagnostics keeps nothing for a late subscriber
+    wait_matched(stack_client.node.create_subscription(
+        DiagnosticArray, "/diagnostics", lambda msg: diagnostics.extend(msg.status),
+        RELIABLE_EVENTS))
     overloaded = ("jump", "--jump-rate", "3", "--leg-length", "0.01", "--mass-rate", "0.2",
                   "--landing", "none")
     lenient = run_jumpctl(*overloaded, "--json")
@@ -490,10 +505,8 @@ def test_a_leg_that_buckles_in_the_push_leads_the_verdict_and_fails_strict(start
                         "--json")
     assert sized.returncode == 0, sized.stdout
     assert json.loads(sized.stdout)["verdict"]["leg_load_ok"] is True
-    deadline = time.monotonic() + 5.0
     ours = report["design"]["design_id"]
-    while time.monotonic() < deadline and not any(s.hardware_id == ours for s in diagnostics):
-        time.sleep(0.05)
+    assert wait_until(lambda: any(s.hardware_id == ours for s in list(diagnostics)))
     assert [s.level for s in diagnostics if s.hardware_id == ours] == [DiagnosticStatus.ERROR], [
         (s.level, s.message) for s in diagnostics if s.hardware_id == ours]
 
@@ -504,10 +517,14 @@ def test_monitor_ignores_phase_events_that_arrive_after_the_result(start_stack, 
     results = node.create_publisher(JumpResult, "/jump/result", KEPT_RESULTS)
     phases = node.create_publisher(JumpState, "/jump/phase", PHASE_EVENTS)
     assert stack_client.wait_for_monitor(READY)
-    deadline = time.monotonic() + 10.0
-    while (results.get_subscription_count() == 0 or phases.get_subscription_count() == 0) \
-            and time.monotonic() < deadline:
-        time.sleep(0.05)
+    assert wait_until(lambda: results.get_subscription_count() > 0
+                      and phases.get_subscription_count() > 0)
+    summaries = []
+    wait_matched(node.create_subscription(
+        DiagnosticArray, "/diagnostics",
+        lambda array: summaries.extend(s for s in array.status
+                                       if s.name == "monitor_node: summary"),
+        RELIABLE_EVENTS))
     result = JumpResult(design_id="late-phase", status=JumpResult.STATUS_OK)
     result.design.design_id = "late-phase"
     results.publish(result)
@@ -515,13 +532,15 @@ def test_monitor_ignores_phase_events_that_arrive_after_the_result(start_stack, 
     assert verdict is not None and not verdict.missing  # judged (it fails: an empty design)
     # a stale event of that run (the two topics are not ordered), from the middle of the run
     phases.publish(JumpState(design_id="late-phase", phase=JumpState.PHASE_FLIGHT))
-    time.sleep(1.5)  # three timeouts: a re-armed deadline would have fired by now
+    # three summaries later, a second apart on the monitor's clock: four timeouts of 0.5 s
+    # have passed on it, so a re-armed deadline would have fired by now
+    heard = len(summaries)
+    assert wait_until(lambda: len(summaries) >= heard + 3)
     assert not stack_client.verdict("late-phase", timeout_sec=0.0).missing
     # a new run of the same design (it starts crouched) is watched again
     phases.publish(JumpState(design_id="late-phase", phase=JumpState.PHASE_CROUCHED))
-    deadline = time.monotonic() + 5.0
-    while not stack_client.verdict("late-phase", timeout_sec=0.1).missing:
-        assert time.monotonic() < deadline, "the new run's missing result was not reported"
+    assert wait_until(lambda: stack_client.verdict("late-phase", timeout_sec=0.1).missing), \
+        "the new run's missing result was not reported"
 
 
 def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client, tmp_path):
@@ -590,7 +609,7 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client,
             stack_client.verdict(d.design_id).h_max_rel_error, abs=1e-12)
         time.sleep(1.5)  # the verdict's /diagnostics status and a summary reach the recorder
         up.send_signal(signal.SIGINT)
-        assert up.wait(timeout=15.0) == 0
+        assert up.wait(timeout=60.0) == 0
         for pid in children:
             with pytest.raises(ProcessLookupError):
                 os.kill(int(pid), 0)
@@ -675,17 +694,16 @@ def test_the_robot_is_described_and_drawn_for_rviz_on_the_sim_clock(start_stack,
     assert stack_client.stack_ready(READY)
     descriptions, arrays, phases = [], [], []
     node = stack_client.node
-    node.create_subscription(String, "/robot_description", descriptions.append,
-                             ROBOT_DESCRIPTION_QOS)
-    node.create_subscription(MarkerArray, "/jump/markers", arrays.append, MARKERS_QOS)
-    node.create_subscription(JumpState, "/jump/phase", phases.append, PHASE_EVENTS)
-    time.sleep(1.0)  # let the new subscriptions match
+    wait_matched(node.create_subscription(String, "/robot_description", descriptions.append,
+                                          ROBOT_DESCRIPTION_QOS),
+                 node.create_subscription(MarkerArray, "/jump/markers", arrays.append,
+                                          MARKERS_QOS),
+                 node.create_subscription(JumpState, "/jump/phase", phases.append,
+                                          PHASE_EVENTS))
     d = design(stack_client, l=0.1)
     result = stack_client.simulate(d, SimSettings())
     assert result.success, result.message
-    deadline = time.monotonic() + 5.0
-    while not descriptions and time.monotonic() < deadline:
-        time.sleep(0.05)
+    assert wait_until(lambda: descriptions)
     # the URDF of the robot that jumped, read back by MuJoCo's URDF reader
     urdf = mujoco.MjModel.from_xml_string(descriptions[-1].data)
     assert abs(urdf.body("leg").mass[0] / d.leg_mass - 1.0) < 1e-9
@@ -701,10 +719,8 @@ def test_the_robot_is_described_and_drawn_for_rviz_on_the_sim_clock(start_stack,
     times = [stamp(m.header) for m in leg]
     assert all(b > a for a, b in zip(times, times[1:]))
     # within the run's phase events (reliable, kept): from CROUCHED to SETTLED
-    deadline = time.monotonic() + 5.0
-    while not any(p.design_id == d.design_id and p.phase == JumpState.PHASE_SETTLED
-                  for p in phases) and time.monotonic() < deadline:
-        time.sleep(0.05)
+    assert wait_until(lambda: any(p.design_id == d.design_id
+                                  and p.phase == JumpState.PHASE_SETTLED for p in phases))
     ours = [stamp(p.header) for p in phases if p.design_id == d.design_id]
     assert ours and ours[0] - 1e-9 <= times[0] and times[-1] <= ours[-1] + 1e-9
     assert abs(leg[0].scale.z / d.leg_length - 1.0) < 1e-12
@@ -731,15 +747,12 @@ def test_a_sim_node_that_hands_its_robots_to_a_robot_state_publisher_says_what_w
     descriptions, statuses = [], []
     node.create_subscription(String, "/robot_description", descriptions.append,
                              ROBOT_DESCRIPTION_QOS)
-    node.create_subscription(DiagnosticArray, "/diagnostics", lambda array: statuses.extend(
-        s for s in array.status if s.name == "sim_node: simulation"), RELIABLE_EVENTS)
-    time.sleep(1.0)  # let the new subscriptions match
+    wait_matched(node.create_subscription(
+        DiagnosticArray, "/diagnostics", lambda array: statuses.extend(
+            s for s in array.status if s.name == "sim_node: simulation"), RELIABLE_EVENTS))
 
-    def status_when(done, timeout: float = 8.0) -> DiagnosticStatus:
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline and not (statuses and done(statuses[-1])):
-            time.sleep(0.1)
-        assert statuses and done(statuses[-1]), statuses[-1:]
+    def status_when(done) -> DiagnosticStatus:
+        assert wait_until(lambda: statuses and done(statuses[-1])), statuses[-1:]
         return statuses[-1]
 
     assert stack_client.simulate(design(stack_client), SimSettings()).success
@@ -749,7 +762,7 @@ def test_a_sim_node_that_hands_its_robots_to_a_robot_state_publisher_says_what_w
     assert {v.key: v.value for v in missing.values}["OK"] == "1"
     # the run's URDF, held, goes to the describer once it is there (its answer: refused)
     start_stack(nodes=("monitor_node",))
-    refused = status_when(lambda s: "refused" in s.message, timeout=15.0)
+    refused = status_when(lambda s: "refused" in s.message)
     assert "robot_description: monitor_node refused the run's URDF: " in refused.message
     assert node.count_publishers("/robot_description") == 0 and not descriptions
 
@@ -758,26 +771,36 @@ def test_every_node_reports_its_status_every_second(start_stack, stack_client):
     start_stack(nodes=("design_node", "sim_node", "monitor_node", "sweep_node"))
     assert stack_client.stack_ready(READY)
     arrays = []
-    stack_client.node.create_subscription(DiagnosticArray, "/diagnostics", arrays.append,
-                                          RELIABLE_EVENTS)
-    time.sleep(1.0)
+    wait_matched(stack_client.node.create_subscription(DiagnosticArray, "/diagnostics",
+                                                       arrays.append, RELIABLE_EVENTS))
     d = design(stack_client)
     assert stack_client.simulate(d, SimSettings()).success
-    time.sleep(3.2)
-    statuses = {}
-    for array in arrays:
-        for status in array.status:
-            stamp = array.header.stamp.sec + 1e-9 * array.header.stamp.nanosec
-            statuses.setdefault(status.name, []).append((stamp, status))
-    for name in ("design_node: design service", "sim_node: simulation",
-                 "monitor_node: summary", "sweep_node: sweeps"):
-        seen = statuses.get(name, [])
-        assert len(seen) >= 3, (name, sorted(statuses))
+    names = ("design_node: design service", "sim_node: simulation", "monitor_node: summary",
+             "sweep_node: sweeps")
+
+    def by_name() -> dict:
+        statuses = {}
+        for array in list(arrays):
+            for status in array.status:
+                stamp = array.header.stamp.sec + 1e-9 * array.header.stamp.nanosec
+                statuses.setdefault(status.name, []).append((stamp, status))
+        return statuses
+
+    # three of each since the run (its figures in them), a second apart on each node's clock
+    after = len(arrays)
+    assert wait_until(lambda: all(len([1 for a in arrays[after:] for s in a.status
+                                       if s.name == name]) >= 3 for name in names))
+    statuses = by_name()
+    for name in names:
+        seen = statuses[name]
         gaps = [b - a for (a, _), (b, _) in zip(seen, seen[1:])]
-        assert all(0.5 < gap < 1.5 for gap in gaps), (name, gaps)
+        # a timer that fires late fires the next on its own schedule: the mean is the period
+        assert all(0.0 < gap < 3.0 for gap in gaps), (name, gaps)
+        assert abs(sum(gaps) / len(gaps) - 1.0) < 0.25, (name, gaps)
         assert seen[-1][1].hardware_id == "/" + name.split(":")[0]
     values = lambda name: {kv.key: kv.value for kv in statuses[name][-1][1].values}  # noqa: E731
-    assert values("design_node: design service")["designed"] == "1"
+    # 1, or 2 where the client asked again after a second unanswered (a loaded machine)
+    assert values("design_node: design service")["designed"] in ("1", "2")
     sim = values("sim_node: simulation")
     assert (sim["runs"], sim["OK"], sim["queued"]) == ("1", "1", "0")
     assert sim["robot_description"] == "published"  # by the sim node: no robot_state_publisher
@@ -816,5 +839,4 @@ def test_the_monitor_s_summary_goes_on_under_sim_time_with_no_clock(start_stack,
         DiagnosticArray, "/diagnostics",
         lambda array: summaries.extend(s for s in array.status
                                        if s.name == "monitor_node: summary"), RELIABLE_EVENTS)
-    time.sleep(3.5)
-    assert len(summaries) >= 2, summaries
+    assert wait_until(lambda: len(summaries) >= 2), summaries

@@ -2,15 +2,16 @@
 one; feedback arrives, the result has every row in order, and the monitor judged every row."""
 
 import threading
-import time
 
 from jump_msgs_defs.action import SimulateSweep
 from jump_msgs_defs.msg import JumpResult, SimSettings
 
+from conftest import DEADLINE, wait_until
+
 from jump_sim_pkg import sweep
 from jump_sim_pkg.jump import Landing, SimConfig
 
-READY = 30.0  # [s]
+READY = 60.0  # [s] (a loaded 2-core machine)
 NODES = ("sim_node", "monitor_node", "sweep_node")
 
 
@@ -31,9 +32,7 @@ def test_a_sweep_goal_reports_each_row_and_the_monitor_judges_every_one(start_st
     assert (result.rows_total, result.rows_done, result.rows_passed) == (4, 4, 2)
     # feedback is a topic of its own, reliable but not ordered with the result's service
     # (at most every 0.1 s, sweep_node.FEEDBACK_PERIOD, and with the last row)
-    deadline = time.monotonic() + 5.0
-    while (not feedback or feedback[-1].rows_done < 4) and time.monotonic() < deadline:
-        time.sleep(0.05)
+    assert wait_until(lambda: feedback and feedback[-1].rows_done == 4)
     done = [f.rows_done for f in feedback]
     assert done[0] >= 1 and done[-1] == 4 and all(b > a for a, b in zip(done, done[1:]))
     assert feedback[-1].rows_failed == 2 and feedback[-1].rows_total == 4
@@ -50,7 +49,7 @@ def test_a_sweep_goal_reports_each_row_and_the_monitor_judges_every_one(start_st
     assert result.results[2].h_max == alone["sim"]["h_max"]
     assert result.results[2].design.leg_diameter == alone["design"]["d"]
     for row, own in zip(result.results, result.verdicts):  # the monitor judged every row
-        verdict = stack_client.verdict(row.design_id, timeout_sec=10.0)
+        verdict = stack_client.verdict(row.design_id, timeout_sec=DEADLINE)
         assert verdict is not None, row.design_id
         assert verdict.passed == own.passed
         if row.status == JumpResult.STATUS_OK:  # the same figures as the sweep's own verdict

@@ -13,6 +13,7 @@ import rclpy
 from rclpy.exceptions import ParameterException
 from rclpy.executors import Executor, ExternalShutdownException
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 
 try:
     from rclpy._rclpy_pybind11 import RCLError
@@ -30,6 +31,57 @@ PARENT_PID_ENV = "JUMP_STACK_PARENT_PID"
 _PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
 ORPHAN_POLL_PERIOD = 0.25  # [s] how often the watchdog looks at the parent
 ORPHAN_GRACE = 3.0  # [s] from the parent gone to a hard exit, for the clean shutdown to finish
+
+# The signals that stop a node (exit 0, no traceback), whenever they come.
+STOP_SIGNALS = frozenset({signal.SIGINT, signal.SIGTERM})
+
+
+def hold_stop_signals() -> None:
+    """Keep SIGINT and SIGTERM pending in this thread and every thread it starts from now on.
+
+    A launcher calls this around starting a node so that the child execs with them held (the
+    mask survives fork and exec): a signal in the child's first milliseconds, before Python
+    has even imported the node's module, then waits for the node's StopSignals to take it.
+    """
+    signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+
+
+def release_stop_signals() -> None:
+    """Undo hold_stop_signals() in this thread."""
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
+
+
+class StopSignals:
+    """SIGINT and SIGTERM taken by one thread of their own (sigwait), never by a handler.
+
+    rclpy's handlers shut the context down at whatever moment the signal comes, and a node
+    being built on a context shut down under it fails in rclpy's C code (an executor's guard
+    condition: RCLError, then 'Exception ignored in Executor.__del__'). Here the signals are
+    held in every thread, and this one thread records the stop; the context is shut down
+    only once the node is spinning (arm()), where a shutdown is what ends the spin. Before
+    that, start-up runs to the next step and looks at `requested`.
+    """
+
+    def __init__(self) -> None:
+        hold_stop_signals()  # before any thread is started, so every thread holds them
+        self._lock = threading.Lock()
+        self._armed = False
+        self.requested = False
+        threading.Thread(target=self._wait, daemon=True, name="stop-signals").start()
+
+    def _wait(self) -> None:
+        while True:
+            signal.sigwait(STOP_SIGNALS)
+            with self._lock:
+                self.requested = True
+                if self._armed:
+                    rclpy.try_shutdown()
+
+    def arm(self) -> bool:
+        """From now on a stop shuts the context down; False if one came already."""
+        with self._lock:
+            self._armed = not self.requested
+            return self._armed
 
 
 def _die_with_launcher() -> None:
@@ -56,39 +108,49 @@ def _orphan_watchdog(parent: int) -> None:
 def run_node(make_node: Callable[[], Node], args=None,
              make_executor: Optional[Callable[[], Executor]] = None,
              on_exit: Optional[Callable[[Node], None]] = None) -> None:
-    """rclpy.init, build the node, spin until Ctrl-C / SIGTERM / shutdown, clean up.
+    """rclpy.init, build the node, spin until SIGINT / SIGTERM / shutdown, clean up.
 
-    rclpy's signal handler shuts the context down; the executor may then fail to build its
-    wait set (RCLError) instead of raising ExternalShutdownException: both mean "stop".
+    A stop signal at any moment ends the process quietly (exit 0): before the node spins it
+    is looked at between the steps of start-up (StopSignals), while it spins it shuts the
+    context down, which ends the spin.
     """
+    stop = StopSignals()
     _die_with_launcher()
-    rclpy.init(args=args)
+    if stop.requested:
+        return
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    node = executor = None
     try:
-        node = make_node()
-    except (ParameterException, ValueError) as error:  # a value given at start-up refused
-        print(f"{getattr(make_node, '__name__', 'node')}: refused: {error}", file=sys.stderr)
-        rclpy.try_shutdown()
-        sys.exit(2)
-    except RCLError:
-        if rclpy.ok():
-            raise
-        return  # stopped (SIGINT, SIGTERM) while it was being built
-    executor = make_executor() if make_executor is not None else None
-    try:
-        if executor is None:
-            rclpy.spin(node)
-        else:
-            executor.add_node(node)
-            executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RCLError:
-        if rclpy.ok():
-            raise
+        if stop.requested:
+            return
+        try:
+            node = make_node()
+        except (ParameterException, ValueError) as error:  # a value given at start-up refused
+            print(f"{getattr(make_node, '__name__', 'node')}: refused: {error}",
+                  file=sys.stderr)
+            rclpy.try_shutdown()
+            sys.exit(2)
+        if stop.requested:
+            return
+        executor = make_executor() if make_executor is not None else None
+        if not stop.arm():
+            return
+        try:
+            if executor is None:
+                rclpy.spin(node)
+            else:
+                executor.add_node(node)
+                executor.spin()
+        except ExternalShutdownException:
+            pass
+        except RCLError:
+            if rclpy.ok():
+                raise
     finally:
-        if on_exit is not None:
+        if node is not None and on_exit is not None:
             on_exit(node)
         if executor is not None:
             executor.shutdown(timeout_sec=1.0)
-        node.destroy_node()
+        if node is not None:
+            node.destroy_node()
         rclpy.try_shutdown()

@@ -17,7 +17,7 @@ import time
 from typing import Optional
 
 from jump_design_pkg.client import full_names, full_namespace
-from jump_design_pkg.runtime import PARENT_PID_ENV
+from jump_design_pkg.runtime import PARENT_PID_ENV, hold_stop_signals, release_stop_signals
 from jump_design_pkg.wire import COMMON_PARAMETERS, LANDING_MODES, NODE_PARAMETERS
 
 NODES = {
@@ -69,9 +69,15 @@ class Stack:
                 args += ["-p", f"{key}:={_ros_value(value)}"]
             # A session of its own: a terminal's Ctrl-C reaches the launcher alone, which
             # then stops each node once (stop()); the node also dies with the launcher.
-            self.processes[name] = subprocess.Popen(
-                args, stdin=subprocess.DEVNULL, stdout=self.log_file, stderr=self.log_file,
-                env=_node_environment(), start_new_session=True)
+            # It starts with the stop signals held, so that a stop in its first moments
+            # waits for run_node to take it instead of meeting Python half started.
+            hold_stop_signals()
+            try:
+                self.processes[name] = subprocess.Popen(
+                    args, stdin=subprocess.DEVNULL, stdout=self.log_file,
+                    stderr=self.log_file, env=_node_environment(), start_new_session=True)
+            finally:
+                release_stop_signals()
         return self
 
     def full_names(self) -> list[str]:
