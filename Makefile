@@ -10,7 +10,7 @@ setup:
 	@scripts/setup.sh
 
 demo: setup
-	@$(ENV) && python -m jump_sim_pkg.demo
+	@$(ENV) && python -m jump_sim_pkg.cli.demo
 
 test: setup
 	@$(ENV) && python -m pytest -p no:cacheprovider jump_design_pkg/test jump_sim_pkg/test tests

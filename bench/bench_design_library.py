@@ -5,8 +5,6 @@ import time
 import numpy as np
 
 from jump_design_pkg import model
-
-
 def best_of(fn, repeat=5) -> float:
     times = []
     for _ in range(repeat):

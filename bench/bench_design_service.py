@@ -14,9 +14,9 @@ import time
 
 from common import summary
 
-from jump_design_pkg.client import DesignClient
+from jump_stack_pkg.client import DesignClient
 from jump_msgs_defs.srv import ComputeDesign
-from jump_sim_pkg.stack import Stack
+from jump_sim_pkg.ros.stack import Stack
 
 from floor_server import FLOOR_SERVICE
 

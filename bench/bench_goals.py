@@ -13,8 +13,8 @@ import time
 import common  # noqa: F401  (domain and discovery range)
 from jump_msgs_defs.msg import SimSettings
 from jump_msgs_defs.srv import ComputeDesign
-from jump_sim_pkg.client import StackClient
-from jump_sim_pkg.stack import Stack
+from jump_stack_pkg.client import StackClient
+from jump_sim_pkg.ros.stack import Stack
 
 GOALS = 300
 FRESH = 50

@@ -26,7 +26,7 @@ import time
 import common  # noqa: F401 - the domain and discovery range of the benchmarks
 from floor_server import FLOOR_SERVICE
 
-from jump_sim_pkg.client import StackClient
+from jump_stack_pkg.client import StackClient
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 JUMP = [str(ROOT / "jumpctl"), "jump", "--jump-rate", "0.92", "--leg-length", "0.1",

@@ -25,15 +25,16 @@ import time
 import mujoco
 
 from common import robot_of  # (and the domain and discovery range)
-from jump_design_pkg import model, wire
+from jump_design_pkg import model
+from jump_stack_pkg import wire
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import JumpResult, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
-from jump_sim_pkg.client import StackClient
-from jump_sim_pkg.jump import SimConfig, run_jump
-from jump_sim_pkg.simulation import JumpSimulation
-from jump_sim_pkg.robot import RobotSpec
-from jump_sim_pkg.stack import Stack
+from jump_stack_pkg.client import StackClient
+from jump_sim_pkg.core.jump import SimConfig, run_jump
+from jump_sim_pkg.core.simulation import JumpSimulation
+from jump_sim_pkg.core.robot import RobotSpec
+from jump_sim_pkg.ros.stack import Stack
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 REPEAT = 10

@@ -21,9 +21,9 @@ import time
 import numpy as np
 
 from jump_design_pkg import model
-from jump_sim_pkg import sweep
-from jump_sim_pkg.jump import Landing, Phase, SimConfig, Status, run_jump
-from jump_sim_pkg.robot import RobotSpec
+from jump_sim_pkg.core import sweep
+from jump_sim_pkg.core.jump import Landing, Phase, SimConfig, Status, run_jump
+from jump_sim_pkg.core.robot import RobotSpec
 
 NO_LANDING = SimConfig(sample_period=0.0, landing=Landing.NONE)
 BRAKED = SimConfig(sample_period=0.0, landing=Landing.BRAKE)

@@ -18,9 +18,9 @@ from bench_sweep import NO_LANDING
 
 from jump_msgs_defs.action import SimulateSweep
 from jump_msgs_defs.msg import SimSettings
-from jump_sim_pkg import sweep
-from jump_sim_pkg.client import StackClient
-from jump_sim_pkg.stack import Stack
+from jump_sim_pkg.core import sweep
+from jump_stack_pkg.client import StackClient
+from jump_sim_pkg.ros.stack import Stack
 
 
 def main() -> None:

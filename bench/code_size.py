@@ -1,5 +1,5 @@
-"""Size of the code, as issue 12 asks it measured: files and lines per module of the three
-packages (tests apart), and the longest functions. Run on two commits to compare them:
+"""Size of the code: files and lines per module of the Python packages (tests apart), and the
+longest functions. Run on two commits to compare them:
 
     python bench/code_size.py                 # this tree
     git worktree add /tmp/old REV && python bench/code_size.py /tmp/old   # another commit
@@ -10,7 +10,8 @@ import pathlib
 import sys
 
 ROOT = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else pathlib.Path(__file__).parents[1]
-PACKAGES = ("jump_design_pkg/jump_design_pkg", "jump_sim_pkg/jump_sim_pkg")
+PACKAGES = ("jump_stack_pkg/jump_stack_pkg", "jump_design_pkg/jump_design_pkg",
+            "jump_sim_pkg/jump_sim_pkg")
 
 
 def functions(tree: ast.AST, path: str):
@@ -22,7 +23,7 @@ def functions(tree: ast.AST, path: str):
 def main() -> None:
     longest, total_files, total_lines = [], 0, 0
     for package in PACKAGES:
-        files = sorted((ROOT / package).glob("*.py"))
+        files = sorted((ROOT / package).rglob("*.py"))
         lines = 0
         for path in files:
             text = path.read_text()

@@ -5,7 +5,7 @@ import os
 import statistics
 
 from jump_design_pkg import model
-from jump_sim_pkg.robot import RobotSpec
+from jump_sim_pkg.core.robot import RobotSpec
 
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", "77")

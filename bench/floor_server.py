@@ -3,7 +3,7 @@ round trip of this service type, for bench_design_service.py. Not part of the st
 
 from rclpy.node import Node
 
-from jump_design_pkg.runtime import run_node
+from jump_stack_pkg.runtime import run_node
 from jump_msgs_defs.srv import ComputeDesign
 
 FLOOR_SERVICE = "/bench/compute_design_floor"

@@ -10,8 +10,9 @@ import dataclasses
 import time
 
 from common import robot_of
+from jump_design_pkg.errors import Refused
 from jump_design_pkg import model
-from jump_sim_pkg.jump import Landing, SimConfig, Status, run_jump
+from jump_sim_pkg.core.jump import Landing, SimConfig, Status, run_jump
 from sim_accuracy import JUMP_RATES, LEG_LENGTHS, MASS_RATES
 
 RATIOS = (1.0, 0.1, 1.0 / 30.0, 0.01)  # k_foot / k_leg [-]
@@ -42,7 +43,7 @@ def main() -> None:
                         try:
                             design = model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat,
                                                         c=c, solve_foot=True)[0]
-                        except model.DesignError:
+                        except Refused:
                             continue  # no foot holds it (the push alone breaks the leg)
                     else:
                         c = dataclasses.replace(c, k_foot=ratio * float(base.k_leg))

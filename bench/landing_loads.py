@@ -9,7 +9,7 @@ import time
 
 from common import robot_of
 from jump_design_pkg import model
-from jump_sim_pkg.jump import Landing, SimConfig, Status, run_jump
+from jump_sim_pkg.core.jump import Landing, SimConfig, Status, run_jump
 from sim_accuracy import JUMP_RATES, LEG_LENGTHS, MASS_RATES
 
 FINER = 30  # [-]

@@ -8,7 +8,7 @@ import time
 
 from common import robot_of
 from jump_design_pkg import model
-from jump_sim_pkg.jump import Landing, SimConfig, Status, run_jump
+from jump_sim_pkg.core.jump import Landing, SimConfig, Status, run_jump
 
 LEG_LENGTHS = (0.01, 0.1, 1.0, 2.0)  # [m]
 MASS_RATES = (0.2, 1.9, 20.0)  # [-]

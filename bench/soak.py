@@ -15,8 +15,8 @@ import time
 import common  # noqa: F401  (domain and discovery range)
 from jump_msgs_defs.msg import SimSettings
 from jump_msgs_defs.srv import ComputeDesign
-from jump_sim_pkg.client import StackClient
-from jump_sim_pkg.stack import Stack
+from jump_stack_pkg.client import StackClient
+from jump_sim_pkg.ros.stack import Stack
 
 REQUEST = ComputeDesign.Request(jump_rate=0.92, leg_length=0.1, mass_rate=1.9)
 SETTINGS = SimSettings(landing_mode=SimSettings.LANDING_BRAKE)

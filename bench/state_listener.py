@@ -10,7 +10,7 @@ import time
 
 import common  # noqa: F401  (domain and discovery range)
 import rclpy
-from jump_design_pkg import wire
+from jump_stack_pkg import wire
 from jump_msgs_defs.msg import JumpState, JumpTrajectory
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState

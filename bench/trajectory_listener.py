@@ -12,7 +12,7 @@ import time
 
 import common  # noqa: F401  (domain and discovery range)
 import rclpy
-from jump_design_pkg import wire
+from jump_stack_pkg import wire
 from jump_msgs_defs.msg import JumpTrajectory
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy

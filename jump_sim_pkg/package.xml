@@ -16,6 +16,7 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>jump_msgs_defs</exec_depend>
+  <exec_depend>jump_stack_pkg</exec_depend>
   <exec_depend>jump_design_pkg</exec_depend>
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>

@@ -22,11 +22,11 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'sim_node = jump_sim_pkg.sim_node:main',
-            'monitor_node = jump_sim_pkg.monitor_node:main',
-            'sweep_node = jump_sim_pkg.sweep_node:main',
-            'jump_stack = jump_sim_pkg.stack:main',
-            'jumpctl = jump_sim_pkg.jumpctl:main',
+            'sim_node = jump_sim_pkg.ros.sim_node:main',
+            'monitor_node = jump_sim_pkg.ros.monitor_node:main',
+            'sweep_node = jump_sim_pkg.ros.sweep_node:main',
+            'jump_stack = jump_sim_pkg.cli.main:jump_stack',
+            'jumpctl = jump_sim_pkg.cli.main:main',
         ],
     },
 )

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 VENV="$ROOT/.venv"
 PYTHON="${PYTHON:-python3}"
-SOURCES=(jump_msgs_defs jump_design_pkg jump_sim_pkg)
+SOURCES=(jump_msgs_defs jump_stack_pkg jump_design_pkg jump_sim_pkg)
 
 # Fast path for every ./jumpctl call: set up before, and no source file, requirement or mend
 # touched since the build's stamp (an mtime check, some 10 ms; the stages below hash contents).
@@ -90,7 +90,7 @@ fi
 src_hash=$( (echo "$req_hash"; find "${SOURCES[@]}" -type f \
   -not -path '*/__pycache__/*' -not -name '*.pyc' | LC_ALL=C sort | xargs sha256sum) | sha256sum | cut -c1-16)
 if [ "$(cat "$ROOT/install/.jump-stamp" 2>/dev/null)" != "$src_hash" ]; then
-  echo "setup: colcon build of jump_msgs_defs, jump_design_pkg, jump_sim_pkg (first time about" \
+  echo "setup: colcon build of the four packages (first time about" \
     "50 s, most of it jump_msgs_defs' generated interfaces)" >&2
   (
     export PATH="$VENV/bin:$PATH" VIRTUAL_ENV="$VENV"

@@ -6,7 +6,7 @@ import time
 
 import pytest
 
-from jump_sim_pkg.stack import Stack
+from jump_sim_pkg.ros.stack import Stack
 
 
 # [s] for any event a test waits on: a loaded 2-core machine (a second `make test` beside this
@@ -72,7 +72,7 @@ def start_stack(request):
 
 @pytest.fixture
 def stack_client():
-    from jump_sim_pkg.client import StackClient
+    from jump_stack_pkg.client import StackClient
 
     client = StackClient("test_client")
     yield client

@@ -8,7 +8,7 @@ import time
 
 from rclpy.node import Node
 
-from jump_design_pkg.runtime import run_node
+from jump_stack_pkg.runtime import run_node
 from jump_msgs_defs.srv import ComputeDesign
 
 FIRST_ANSWER_DELAY = 1.5  # [s], more than DesignClient's RESEND_AFTER

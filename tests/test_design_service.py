@@ -13,9 +13,9 @@ import pytest
 from numpy.testing import assert_allclose
 from rclpy.task import Future
 
-from jump_design_pkg.client import RESEND_AFTER, DesignClient
-from jump_design_pkg.wire import DESIGN_TOPIC
-from jump_design_pkg.qos import LATCHED_DESIGN
+from jump_stack_pkg.client import RESEND_AFTER, DesignClient
+from jump_stack_pkg.wire import DESIGN_TOPIC
+from jump_stack_pkg.qos import LATCHED_DESIGN
 from jump_msgs_defs.msg import Design, DesignConstants
 from jump_msgs_defs.srv import ComputeDesign
 

@@ -168,7 +168,7 @@ def test_a_client_gives_up_on_a_run_whose_sim_node_was_killed(start_stack, stack
 def test_a_slow_healthy_run_is_not_reported_missing(start_stack, stack_client):
     from jump_msgs_defs.msg import JumpVerdict, SimSettings
     from jump_msgs_defs.srv import ComputeDesign
-    from jump_design_pkg.wire import VERDICT_QOS, VERDICT_TOPIC
+    from jump_stack_pkg.wire import VERDICT_QOS, VERDICT_TOPIC
 
     start_stack(params={"sim_node": {"real_time_factor": 0.25},
                         "monitor_node": {"result_timeout": 1.5}})

@@ -1,7 +1,6 @@
 """`jumpctl sweep` as a user runs it: the table, the JSON lines, exit codes, refusals, figures."""
 
 import csv
-import io
 import json
 
 import pytest

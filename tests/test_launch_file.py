@@ -10,9 +10,9 @@ import domain_coordinator
 import rclpy
 
 from jump_design_pkg.design_node import DesignNode
-from jump_sim_pkg.monitor_node import MonitorNode
-from jump_sim_pkg.sim_node import SimNode
-from jump_sim_pkg.sweep_node import SweepNode
+from jump_sim_pkg.ros.monitor_node import MonitorNode
+from jump_sim_pkg.ros.sim_node import SimNode
+from jump_sim_pkg.ros.sweep_node import SweepNode
 
 LAUNCH_FILE = (pathlib.Path(__file__).resolve().parents[1] / "jump_sim_pkg" / "launch"
                / "jump_stack.launch.py")
@@ -88,7 +88,7 @@ def _check_declared(nodes: list[dict]) -> None:
 
 
 def test_the_launch_file_s_params_file_is_read_as_jumpctl_up_reads_it(tmp_path):
-    from jump_sim_pkg.stack import load_params_file
+    from jump_sim_pkg.ros.stack import load_params_file
 
     template = LAUNCH_FILE.parents[1] / "config" / "stack_params.yaml"
     assert "params_file" in LAUNCH_FILE.read_text() and template.exists()

@@ -3,10 +3,10 @@ stack is relative, so each stack's clients, monitor and recordings see that stac
 
 import json
 
-from jump_design_pkg.qos import KEPT_RESULTS
+from jump_stack_pkg.qos import KEPT_RESULTS
 from jump_msgs_defs.msg import JumpResult, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
-from jump_sim_pkg.client import StackClient
+from jump_stack_pkg.client import StackClient
 
 from conftest import run_jumpctl, wait_matched, wait_until
 

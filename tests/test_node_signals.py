@@ -8,7 +8,7 @@ import tempfile
 
 import pytest
 
-from jump_sim_pkg.stack import NODES, Stack
+from jump_sim_pkg.ros.stack import NODES, Stack
 
 # [ms] from the node's start to its signal: dense where start-up is quick, sparse through the
 # imports (about a second here) and the construction after them.

@@ -7,11 +7,11 @@ import rclpy
 from rclpy.parameter import Parameter
 
 from jump_design_pkg.design_node import DesignNode
-from jump_design_pkg.wire import COMMON_PARAMETERS, NODE_PARAMETERS
-from jump_sim_pkg.monitor_node import MonitorNode
-from jump_sim_pkg.sim_node import SimNode
-from jump_sim_pkg.stack import parse_params
-from jump_sim_pkg.sweep_node import SweepNode
+from jump_stack_pkg.wire import COMMON_PARAMETERS, NODE_PARAMETERS
+from jump_sim_pkg.ros.monitor_node import MonitorNode
+from jump_sim_pkg.ros.sim_node import SimNode
+from jump_sim_pkg.ros.stack import parse_params
+from jump_sim_pkg.ros.sweep_node import SweepNode
 
 from conftest import run_jumpctl
 

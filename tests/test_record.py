@@ -10,7 +10,7 @@ from mcap.reader import make_reader
 from mcap_ros2.reader import read_ros2_messages
 
 from jump_msgs_defs.msg import JumpState
-from jump_sim_pkg.record import TOPICS, type_name
+from jump_sim_pkg.ros.record import TOPICS, type_name
 
 from conftest import run_jumpctl
 

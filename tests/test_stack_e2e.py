@@ -13,7 +13,7 @@ import pytest
 from action_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from jump_design_pkg import model
-from jump_design_pkg.qos import (KEPT_RESULTS, KEPT_TRAJECTORIES, PHASE_EVENTS, RELIABLE_EVENTS,
+from jump_stack_pkg.qos import (KEPT_RESULTS, KEPT_TRAJECTORIES, PHASE_EVENTS, RELIABLE_EVENTS,
                                  SENSOR_STATE)
 from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import JumpResult, JumpState, JumpTrajectory, SimSettings
@@ -24,7 +24,7 @@ from sensor_msgs.msg import JointState
 
 from mcap_ros2.reader import read_ros2_messages
 
-from jump_sim_pkg import convert
+from jump_sim_pkg.ros import convert
 
 from conftest import DEADLINE, run_jumpctl, wait_matched, wait_until
 
@@ -211,7 +211,7 @@ def test_a_python_subscriber_gets_every_sample_of_every_jump_of_a_burst(start_st
 
 
 def test_a_stream_subscribed_during_a_run_is_published_from_then_on(start_stack, stack_client):
-    # A stream with no reader is not published (sim_node._Stream); a reader that
+    # A stream with no reader is not published (live_streams.Stream); a reader that
     # comes during a run must start receiving within that run.
     start_stack(params={"sim_node": {"real_time_factor": 0.5}})  # a 1 m jump takes 3 s
     assert stack_client.stack_ready(READY)
@@ -598,7 +598,7 @@ def test_jumpctl_up_serves_until_interrupted_and_leaves_no_process(stack_client,
         # a call the daemon answers needs neither numpy nor rclpy nor MuJoCo (most of its
         # cost was their imports)
         light = subprocess.run(
-            [sys.executable, "-c", "import sys; from jump_sim_pkg.jumpctl import main; "
+            [sys.executable, "-c", "import sys; from jump_sim_pkg.cli.main import main; "
              "status = main(['jump', '--jump-rate', '0.92', '--leg-length', '0.1', '--json']); "
              "print(sorted(m for m in ('numpy', 'rclpy', 'mujoco') if m in sys.modules), "
              "file=sys.stderr); sys.exit(status)"], capture_output=True, text=True, timeout=60.0)
@@ -640,7 +640,7 @@ def test_jumpctl_discovers_a_stack_that_has_no_daemon_past_a_stale_socket(start_
     # file of one that was killed is left behind: jumpctl discovers the stack itself
     import socket
 
-    from jump_sim_pkg.daemon import socket_path
+    from jump_sim_pkg.cli.daemon import socket_path
 
     import pathlib
     import pty
@@ -686,7 +686,7 @@ def test_the_robot_is_described_and_drawn_for_rviz_on_the_sim_clock(start_stack,
     import mujoco
     from std_msgs.msg import String
     from visualization_msgs.msg import Marker, MarkerArray
-    from jump_design_pkg.wire import MARKERS_QOS, ROBOT_DESCRIPTION_QOS
+    from jump_stack_pkg.wire import MARKERS_QOS, ROBOT_DESCRIPTION_QOS
 
     # at 50 Hz of sim time: an unpaced run is 30x real time, faster than a Python subscriber
     # takes every message of a 1 kHz stream
@@ -700,10 +700,17 @@ def test_the_robot_is_described_and_drawn_for_rviz_on_the_sim_clock(start_stack,
                                           MARKERS_QOS),
                  node.create_subscription(JumpState, "/jump/phase", phases.append,
                                           PHASE_EVENTS))
+    # The markers go out only while the sim node sees a reader, and its discovery of this one
+    # runs on its own time: a first jump, until markers of it arrive, is that event.
+    warm = stack_client.simulate(design(stack_client, l=0.1), SimSettings())
+    assert warm.success and wait_until(lambda: arrays)
+    end_of_warm = warm.result.header.stamp.sec + 1e-9 * warm.result.header.stamp.nanosec
     d = design(stack_client, l=0.1)
     result = stack_client.simulate(d, SimSettings())
     assert result.success, result.message
     assert wait_until(lambda: descriptions)
+    arrays = [a for a in arrays if a.markers[0].header.stamp.sec
+              + 1e-9 * a.markers[0].header.stamp.nanosec > end_of_warm]  # this jump's
     # the URDF of the robot that jumped, read back by MuJoCo's URDF reader
     urdf = mujoco.MjModel.from_xml_string(descriptions[-1].data)
     assert abs(urdf.body("leg").mass[0] / d.leg_mass - 1.0) < 1e-9
@@ -737,7 +744,7 @@ def test_a_sim_node_that_hands_its_robots_to_a_robot_state_publisher_says_what_w
     # node whose parameter service refuses robot_description (it declares none), as
     # robot_state_publisher refuses a URDF it cannot parse: missing at first, then started.
     from std_msgs.msg import String
-    from jump_design_pkg.wire import ROBOT_DESCRIPTION_QOS
+    from jump_stack_pkg.wire import ROBOT_DESCRIPTION_QOS
 
     start_stack(nodes=("design_node", "sim_node"),
                 params={"sim_node": {"robot_state_publisher": "monitor_node"}})

@@ -8,8 +8,8 @@ from jump_msgs_defs.msg import JumpResult, SimSettings
 
 from conftest import DEADLINE, wait_until
 
-from jump_sim_pkg import sweep
-from jump_sim_pkg.jump import Landing, SimConfig
+from jump_sim_pkg.core import sweep
+from jump_sim_pkg.core.jump import Landing, SimConfig
 
 READY = 60.0  # [s] (a loaded 2-core machine)
 NODES = ("sim_node", "monitor_node", "sweep_node")

@@ -13,8 +13,8 @@ import time
 
 import pytest
 
-from jump_sim_pkg import sweep
-from jump_sim_pkg.jump import Landing, SimConfig
+from jump_sim_pkg.core import sweep
+from jump_sim_pkg.core.jump import Landing, SimConfig
 
 FAST = sweep.SweepSettings(config=SimConfig(sample_period=0.0, landing=Landing.NONE))
 START_WAIT = 60.0  # [s] for the scheduler file and both workers to appear

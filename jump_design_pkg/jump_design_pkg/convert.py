@@ -8,7 +8,6 @@ from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import DesignConstants
 
 from jump_design_pkg import model, quantities
-
 # Design message field -> model.Design attribute (which is also the JSON key).
 DESIGN_FIELDS: dict[str, str] = {q.field: q.key for q in quantities.DESIGN}
 
@@ -35,7 +34,7 @@ def new_design_id() -> str:
 
 def answer_request(request, defaults: model.Constants) -> tuple[model.Design, int]:
     """The design a ComputeDesign request asks for, with `defaults` for its 0 constants:
-    (design, objective), or model.DesignError naming the field. What the design node answers,
+    (design, objective), or Refused naming the field. What the design node answers,
     and `jumpctl design` in its own process."""
     constants = constants_from_msg(request.constants, defaults)
     return model.solve_design(
@@ -61,7 +60,7 @@ def fill_design_msg(msg: DesignMsg, design: model.Design, objective: int,
 
 
 def design_msg_from_report(report: dict) -> DesignMsg:
-    """The Design message of a design's JSON object (quantities.design_report); a refused
+    """The Design message of a design's JSON object (model.design_report); a refused
     design's object, which has only its id, gives zeros."""
     msg = DesignMsg(design_id=report["design_id"],
                     mass_rate_optimal=bool(report.get("mass_rate_optimal", False)),

@@ -8,12 +8,14 @@ import dataclasses
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
 
+from jump_design_pkg.errors import Refused
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.srv import ComputeDesign
 
-from jump_design_pkg import convert, diagnostics, model, quantities
-from jump_design_pkg.wire import DESIGN_QOS, DESIGN_SERVICE, DESIGN_TOPIC
-from jump_design_pkg.runtime import run_node
+from jump_design_pkg import convert, model, quantities
+from jump_stack_pkg import diagnostics
+from jump_stack_pkg.wire import DESIGN_QOS, DESIGN_SERVICE, DESIGN_TOPIC
+from jump_stack_pkg.runtime import run_node
 
 _CONSTANT_UNITS = {q.field: q.unit for q in quantities.CONSTANTS}
 
@@ -77,7 +79,7 @@ class DesignNode(Node):
                     response: ComputeDesign.Response) -> ComputeDesign.Response:
         try:
             design, objective = convert.answer_request(request, self.constants())
-        except model.DesignError as error:
+        except Refused as error:
             response.success = False
             response.message = str(error)
             self.get_logger().warning(f"refused: {error}", throttle_duration_sec=1.0)

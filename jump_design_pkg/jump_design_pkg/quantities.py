@@ -68,28 +68,13 @@ CONSTANTS = (
     Quantity("zeta_foot", "zeta_foot", "-", "foot damping ratio zeta_foot"),
 )
 
+# Each constant's JSON key -> its DesignConstants field (E -> e).
+CONSTANT_FIELDS: dict[str, str] = {q.key: q.field for q in CONSTANTS}
 # Unit of every JSON key of a design, constants included.
 UNITS: dict[str, str] = {q.key: q.unit for q in DESIGN + CONSTANTS}
 
 # The names of a design's and a run's settings, here with the table so that jumpctl's parser
 # needs neither numpy (the model) nor rclpy (the wire module), which re-export them.
 SIZINGS = ("paper", "strict")  # model.SIZINGS: how the leg is sized (index = the msg field)
-LANDING_MODES = ("brake", "locked", "none")  # the sim node's landing_mode values
 # Constants whose 0 means "none" (no foot) rather than a value out of range (model.py)
 OPTIONAL_CONSTANTS = ("k_foot",)
-
-
-def design_report(design, objective: int, design_id: str) -> dict:
-    """A scalar model.Design as the flat JSON object jumpctl prints (SI units): its id, how m^
-    was chosen (objective 0 = given), every quantity and the constants used."""
-    from jump_design_pkg import model
-
-    out: dict = {"design_id": design_id, "mass_rate_optimal": objective != 0,
-                 "mass_rate_objective": int(objective)}
-    for q in DESIGN:
-        out[q.key] = float(getattr(design, q.key))
-    for q in CONSTANTS:
-        out[q.key] = float(getattr(design.constants, q.field))
-    out["sizing"] = design.sizing
-    out["limits_broken"] = model.limits_broken(design)
-    return out

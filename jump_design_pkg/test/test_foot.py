@@ -7,9 +7,8 @@ import math
 
 import pytest
 
+from jump_design_pkg.errors import Refused
 from jump_design_pkg import model
-
-
 def _integrated_peak(mass, stiffness, zeta, speed, load, steps=200_000):
     """max G = k x + c x' of m x'' = load - G, x(0) = 0, x'(0) = speed, by classic RK4 over
     six natural periods (every peak of these lies in the first)."""
@@ -100,7 +99,7 @@ def test_the_foot_is_solved_for_the_paper_s_leg_before_a_strict_sizing():
     assert float(both.margin_design) == pytest.approx(1.2, rel=1e-9)
     assert float(both.d) == pytest.approx(float(paper.d) * 1.2 ** 0.5, rel=1e-9)  # P_buc ~ d^4, P ~ d^2
     # where no foot saves the paper's leg (the push breaks it), the request is refused
-    with pytest.raises(model.DesignError, match="solve_foot"):
+    with pytest.raises(Refused, match="solve_foot"):
         model.solve_design(0.1, jump_rate=0.92, mass_rate=0.2, solve_foot=True,
                            sizing="strict")
 
@@ -113,7 +112,7 @@ def test_no_foot_is_needed_where_the_leg_holds_on_rigid_ground():
 
 def test_a_leg_no_foot_can_save_is_refused_with_the_figures():
     # m^ = 0.2, J^ = 3: the push alone loads the leg 5.7 times P_buc
-    with pytest.raises(model.DesignError, match="solve_foot: no foot keeps") as refused:
+    with pytest.raises(Refused, match="solve_foot: no foot keeps") as refused:
         model.solve_design(0.01, jump_rate=3.0, mass_rate=0.2, solve_foot=True)
     assert refused.value.field == "solve_foot" and "F + m_l g" in str(refused.value)
 
@@ -122,5 +121,5 @@ def test_a_leg_no_foot_can_save_is_refused_with_the_figures():
                                           ("zeta_foot", 0.0), ("zeta_foot", math.nan)])
 def test_a_bad_foot_is_refused_naming_the_constant(field, value):
     c = dataclasses.replace(model.Constants(), **{field: value})
-    with pytest.raises(model.DesignError, match=f"constants.{field}"):
+    with pytest.raises(Refused, match=f"constants.{field}"):
         model.solve_design(0.1, jump_rate=0.92, mass_rate=1.9, c=c)

@@ -8,8 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
+from jump_design_pkg.errors import Refused
 from jump_design_pkg import model
-
 PAPER = model.Constants()
 LEG_LENGTHS = np.logspace(-2, 0, 21)  # [m]
 
@@ -86,7 +86,7 @@ def test_no_jump_below_point_a():
     m_hat = np.linspace(0.01, 30.0, 3000)
     j_hat = model.jump_rate_for_force_mass_rate(6.44, m_hat, PAPER.k_act)
     assert np.any(j_hat <= 0.0) and np.any(j_hat > 0.0)
-    with pytest.raises(model.DesignError) as error:
+    with pytest.raises(Refused) as error:
         model.solve_design(1.0, force_mass_rate=6.44, mass_rate=float(m_hat[j_hat <= 0][-1]))
     assert error.value.field == "force_mass_rate"
 
@@ -147,7 +147,7 @@ NAN, INF = float("nan"), float("inf")
     (dict(leg_length=1e300, jump_rate=0.92), "leg_length"),
 ])
 def test_bad_input_names_the_field(kwargs, field):
-    with pytest.raises(model.DesignError) as error:
+    with pytest.raises(Refused) as error:
         model.solve_design(**kwargs)
     assert error.value.field == field
     assert error.value.reason

@@ -1,8 +1,6 @@
 """The paper's figures are drawn from the library into real PNG files."""
 
 from jump_design_pkg import plots
-
-
 def test_every_figure_is_written_as_png(tmp_path):
     paths = plots.write_all(str(tmp_path / "figs"))
     assert [p.name for p in paths] == list(plots.FIGURES)

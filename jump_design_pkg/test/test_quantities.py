@@ -7,8 +7,6 @@ from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import DesignConstants
 
 from jump_design_pkg import convert, model, quantities
-
-
 def _float_fields(message_class) -> set[str]:
     return {name for name, kind in message_class.get_fields_and_field_types().items()
             if kind == "double"}
@@ -34,7 +32,7 @@ def test_every_design_constant_has_a_row_in_message_and_model():
 
 def test_the_pure_design_report_equals_the_message_round_trip():
     design, objective = model.solve_design(0.1, jump_rate=0.92)
-    report = quantities.design_report(design, objective, "abc")
+    report = model.design_report(design, objective, "abc")
     msg = convert.fill_design_msg(DesignMsg(), design, objective, "abc")
     assert report == convert.design_msg_to_dict(msg)
     assert report["mass_rate_optimal"] is True and report["E"] == model.Constants().e

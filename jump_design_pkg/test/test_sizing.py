@@ -6,8 +6,8 @@ import math
 
 import pytest
 
-from jump_design_pkg import model, quantities
-
+from jump_design_pkg.errors import Refused
+from jump_design_pkg import model
 # (J^, m^) of designs whose paper-sized leg buckles during the push, and of designs whose leg
 # holds in the push (m^ = 0 asks for the optimum); on rigid ground every one buckles at landing.
 OVERLOADED = [(0.92, 0.2), (3.0, 0.2), (3.0, 0.5)]
@@ -81,13 +81,13 @@ def test_the_paper_s_example_lands_at_50_times_its_buckling_load():
 
 
 def test_an_unknown_sizing_is_refused_by_name():
-    with pytest.raises(model.DesignError) as refused:
+    with pytest.raises(Refused) as refused:
         model.solve_design(0.1, jump_rate=0.92, sizing="loose")
     assert refused.value.field == "sizing"
 
 
 def test_the_report_carries_the_sizing_the_margins_and_the_limits_broken():
-    report = quantities.design_report(model.solve_design(0.01, jump_rate=3.0, mass_rate=0.2)[0],
+    report = model.design_report(model.solve_design(0.01, jump_rate=3.0, mass_rate=0.2)[0],
                                       0, "x")
     assert report["sizing"] == "paper" and report["limits_broken"] == ["stroke", "landing"]
     assert [key for key in report if "margin" in key] == ["margin_design", "margin_stroke",

@@ -45,7 +45,7 @@ def _nodes(context) -> list:
     nodes = []
     describer = ""
     if _robot_state_publisher(context):
-        from jump_sim_pkg.export import example_urdf
+        from jump_sim_pkg.core.export import example_urdf
         describer = "robot_state_publisher"
         nodes.append(Node(package="robot_state_publisher", executable="robot_state_publisher",
                           name="robot_state_publisher", namespace=namespace, output="screen",

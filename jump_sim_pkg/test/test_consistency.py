@@ -6,13 +6,13 @@ import math
 
 import pytest
 
-from jump_design_pkg import model, quantities
-from jump_sim_pkg import consistency
+from jump_design_pkg import model
+from jump_sim_pkg.core import consistency
 
 
 def report(l=0.1, j_hat=0.92, m_hat=1.9) -> dict:
     design, objective = model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat)
-    return quantities.design_report(design, objective, "x")
+    return model.design_report(design, objective, "x")
 
 
 @pytest.mark.parametrize("l, m_hat, j_hat", itertools.product([0.01, 2.0], [0.2, 20.0],
@@ -40,9 +40,9 @@ def test_a_self_contradicting_design_is_named(key, value, field):
 @pytest.mark.parametrize("l, j_hat, m_hat", [(0.01, 3.0, 0.2), (1.0, 0.05, 20.0)])
 def test_a_strictly_sized_design_agrees_with_itself_and_not_when_called_paper(l, j_hat, m_hat):
     design, objective = model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat, sizing="strict")
-    strict = quantities.design_report(design, objective, "x")
+    strict = model.design_report(design, objective, "x")
     assert consistency.check(strict)[1] == ""
-    paper = quantities.design_report(model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat)[0],
+    paper = model.design_report(model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat)[0],
                                      objective, "x")
     _, reason = consistency.check({**paper, "sizing": "strict"})  # self-consistent, not strict
     assert "leg_diameter" in reason, reason

@@ -7,11 +7,10 @@ import sys
 import pytest
 from jump_msgs_defs.msg import JumpResult, JumpState, JumpTrajectory, SimSettings
 
-from jump_design_pkg.wire import LANDING_MODES
-from jump_sim_pkg import convert
-from jump_sim_pkg.convert import split_stamp
-from jump_sim_pkg.outcome import Landing, Phase, Sample, Status
-from jump_sim_pkg.report import LANDING_NAMES
+from jump_sim_pkg.ros import convert
+from jump_sim_pkg.ros.convert import split_stamp
+from jump_sim_pkg.core.outcome import Landing, Phase, Sample, Status
+from jump_sim_pkg.core.outcome import LANDING_NAMES
 
 
 def _constants(message_class, prefix: str) -> dict[str, int]:
@@ -31,11 +30,15 @@ def test_each_core_enum_is_its_message_constants(enum_class, message_class, pref
 
 
 def test_the_command_line_offers_every_landing_mode_and_no_other():
-    assert sorted(LANDING_MODES) == sorted(LANDING_NAMES)
+    from jump_sim_pkg.cli.main import build_parser
+    for command in ("jump", "sweep"):
+        sub = build_parser()._subparsers._group_actions[0].choices[command]
+        (landing,) = [a for a in sub._actions if a.dest == "landing"]
+        assert sorted(landing.choices) == sorted(LANDING_NAMES) == ["brake", "locked", "none"]
 
 
 def test_the_monitor_and_the_clients_do_not_load_mujoco():
-    probe = ("import sys, jump_sim_pkg.monitor_node, jump_sim_pkg.client, "
+    probe = ("import sys, jump_sim_pkg.ros.monitor_node, jump_stack_pkg.client, "
              "jump_design_pkg.design_node; print('mujoco' in sys.modules)")
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                           timeout=60)

@@ -7,7 +7,7 @@ import socket
 import socketserver
 import threading
 
-from jump_sim_pkg import daemon
+from jump_sim_pkg.cli import daemon
 
 
 def test_each_namespace_has_a_socket_of_its_own(tmp_path, monkeypatch):

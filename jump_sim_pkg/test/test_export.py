@@ -7,10 +7,10 @@ import mujoco
 import pytest
 
 from jump_design_pkg import model
-from jump_sim_pkg import export
-from jump_sim_pkg.jump import run_jump
-from jump_sim_pkg.outcome import Landing, SimConfig
-from jump_sim_pkg.robot import RobotSpec
+from jump_sim_pkg.core import export
+from jump_sim_pkg.core.jump import run_jump
+from jump_sim_pkg.core.outcome import Landing, SimConfig
+from jump_sim_pkg.core.robot import RobotSpec
 
 DESIGNS = [(0.1, 1.9, 0.92), (0.01, 0.2, 3.0), (2.0, 20.0, 0.05)]  # (l, m^, J^)
 XML_DIGITS = 1e-5  # MJCF writes 6 significant digits [-]

@@ -8,8 +8,8 @@ import itertools
 import pytest
 
 from jump_design_pkg import model
-from jump_sim_pkg.jump import Landing, SimConfig, Status, run_jump
-from jump_sim_pkg.robot import RobotSpec
+from jump_sim_pkg.core.jump import Landing, SimConfig, Status, run_jump
+from jump_sim_pkg.core.robot import RobotSpec
 
 # Feet as stiff as the leg, a tenth and a thirtieth of it: the landing loads are within 1.3 % of
 # their predictions there (bench/foot.py); softer feet take so much of the push's energy that

@@ -10,9 +10,9 @@ import pytest
 from numpy.testing import assert_allclose
 
 from jump_design_pkg import model
-from jump_sim_pkg.jump import Landing, Phase, SimConfig, Status, run_jump
-from jump_sim_pkg.simulation import JumpSimulation
-from jump_sim_pkg.robot import (CONSTRAINT_IMPEDANCE, CONTACT_MASS_RATIO, FOOT_IMPEDANCE,
+from jump_sim_pkg.core.jump import Landing, Phase, SimConfig, Status, run_jump
+from jump_sim_pkg.core.simulation import JumpSimulation
+from jump_sim_pkg.core.robot import (CONSTRAINT_IMPEDANCE, CONTACT_MASS_RATIO, FOOT_IMPEDANCE,
                                 GroundContact, RobotSpec)
 
 

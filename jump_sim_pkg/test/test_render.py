@@ -3,9 +3,9 @@
 from jump_design_pkg import convert as design_convert
 from jump_design_pkg import model
 from jump_msgs_defs.msg import Design as DesignMsg
-from jump_sim_pkg import convert
-from jump_sim_pkg.jump import SimConfig, run_jump
-from jump_sim_pkg.render import frame_times, render_jump
+from jump_sim_pkg.ros import convert
+from jump_sim_pkg.core.jump import SimConfig, run_jump
+from jump_sim_pkg.core.render import frame_times, render_jump
 
 
 def test_filmstrip_has_every_phase_up_to_settled(tmp_path):
@@ -34,7 +34,7 @@ def test_a_video_has_a_frame_every_thirtieth_of_a_second_of_its_slow_motion(tmp_
     import imageio.v3 as iio
     import numpy as np
 
-    from jump_sim_pkg.render import VIDEO_FPS, VIDEO_HEIGHT, VIDEO_WIDTH
+    from jump_sim_pkg.core.render import VIDEO_FPS, VIDEO_HEIGHT, VIDEO_WIDTH
 
     design = design_convert.fill_design_msg(
         DesignMsg(), model.solve_design(0.01, jump_rate=0.92, mass_rate=1.9)[0], 0, "video")

@@ -6,12 +6,13 @@ import math
 
 import pytest
 
-from jump_design_pkg import model, quantities
-from jump_sim_pkg import consistency, sweep
-from jump_sim_pkg.jump import Landing, SimConfig, Status, run_jump
-from jump_sim_pkg.report import sim_report
-from jump_sim_pkg.robot import RobotSpec
-from jump_sim_pkg.verdict import Tolerances, judge
+from jump_design_pkg.errors import Refused
+from jump_design_pkg import model
+from jump_sim_pkg.core import consistency, sweep
+from jump_sim_pkg.core.jump import Landing, SimConfig, Status, run_jump
+from jump_sim_pkg.core.report import sim_report
+from jump_sim_pkg.core.robot import RobotSpec
+from jump_sim_pkg.core.verdict import Tolerances, judge
 
 FAST = sweep.SweepSettings(config=SimConfig(sample_period=0.0, landing=Landing.NONE))
 
@@ -26,7 +27,7 @@ def test_a_row_is_bit_for_bit_what_run_jump_and_judge_give_for_that_design_alone
     design, objective = model.solve_design(0.1, jump_rate=0.92, mass_rate=1.9)
     alone = run_jump(RobotSpec.of_design(design),
                      dataclasses.replace(sweep.DEFAULT_CONFIG, force_scale=0.95))
-    report = quantities.design_report(design, objective, "sweep-7")
+    report = model.design_report(design, objective, "sweep-7")
     sim = sim_report(alone, float(design.l_acc), float(design.P_buc))
     assert row["design"] == report
     assert without_wall_time(row)["sim"] == {k: v for k, v in sim.items() if k != "wall_time"}
@@ -106,17 +107,17 @@ def test_cancelling_returns_the_rows_done():
     (sweep.Grid(leg_length=[0.1] * 1000, jump_rate=[1.0] * 101), "grid"),
 ])
 def test_a_bad_grid_is_refused_naming_its_field(grid, field):
-    with pytest.raises(sweep.GridError) as refused:
+    with pytest.raises(Refused) as refused:
         grid.points()
     assert refused.value.field == field
 
 
 def test_bad_settings_are_refused_naming_their_field():
     bad = sweep.SweepSettings(constants=model.Constants(e=-1.0))
-    with pytest.raises(sweep.GridError, match="constants.e"):
+    with pytest.raises(Refused, match="constants.e"):
         sweep.run_sweep([sweep.DesignPoint(leg_length=0.1, jump_rate=1.0)], bad, workers=1)
     bad = sweep.SweepSettings(config=SimConfig(timestep=math.nan))
-    with pytest.raises(sweep.GridError, match="settings.timestep"):
+    with pytest.raises(Refused, match="settings.timestep"):
         sweep.run_sweep([sweep.DesignPoint(leg_length=0.1, jump_rate=1.0)], bad, workers=1)
 
 

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from jump_sim_pkg.verdict import Tolerances, judge, relative_error
+from jump_sim_pkg.core.verdict import Tolerances, judge, relative_error
 
 DESIGN = {"h_max": 0.092, "J_hat": 0.92, "v_jum": 1.3435, "e_los": 0.6552, "P_buc": 2.17e-1,
           "P_str": 0.04, "P_land": 0.1, "P_land_locked": 0.15}

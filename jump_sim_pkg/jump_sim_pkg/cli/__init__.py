@@ -1,0 +1,1 @@
+"""jumpctl, the designer's command line, and its daemon."""

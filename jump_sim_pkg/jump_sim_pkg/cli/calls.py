@@ -1,0 +1,216 @@
+"""The calls jumpctl makes to the stack: a design request from the command line, the stack
+it goes through (a running one, or one started for the call), one jump designed, simulated and
+judged, and the recorded variants of a jump and a sweep. jumpctl's daemon makes the same
+calls (run_jump_call) through its own client."""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import subprocess
+import sys
+import time
+from typing import Optional
+
+from jump_design_pkg.errors import Refused
+from jump_design_pkg.quantities import CONSTANT_FIELDS, OPTIONAL_CONSTANTS, SIZINGS
+from jump_msgs_defs.msg import JumpResult, SimSettings
+from jump_msgs_defs.srv import ComputeDesign
+from jump_sim_pkg.cli.checks import namespace_of
+from jump_sim_pkg.cli.output import progress, write_trajectory
+from jump_sim_pkg.core.outcome import LANDING_NAMES
+
+EXIT_OK, EXIT_FAILED, EXIT_REFUSED = 0, 1, 2
+DISCOVERY_WAIT = 1.0  # how long a running stack has to answer before one is started [s]
+
+
+def design_request(args) -> ComputeDesign.Request:
+    """A ComputeDesign request from the command line; Refused names a bad --set."""
+    request = ComputeDesign.Request(jump_rate=args.jump_rate or 0.0, leg_length=args.leg_length,
+                                    mass_rate=args.mass_rate or 0.0,
+                                    force_mass_rate=getattr(args, "force_mass_rate", 0.0) or 0.0,
+                                    sizing=SIZINGS.index(getattr(args, "sizing", "paper")),
+                                    solve_foot=bool(getattr(args, "solve_foot", False)))
+    for item in getattr(args, "set", None) or []:
+        name, eq, text = item.partition("=")
+        if not eq or name not in CONSTANT_FIELDS:
+            raise Refused.of(f"--set {item!r}: expected NAME=VALUE with NAME one of "
+                          f"{' '.join(CONSTANT_FIELDS)}")
+        try:
+            value = float(text)
+        except ValueError:
+            raise Refused.of(f"--set {name}: not a number: {text!r}") from None
+        if value == 0.0 and CONSTANT_FIELDS[name] in OPTIONAL_CONSTANTS:
+            raise Refused.of(f"--set {name}: 0 cannot be asked for: a request's 0 takes the "
+                          f"design node's own {name} (none unless its parameter sets one), "
+                          f"so leave --set {name} out")
+        if value == 0.0 or not math.isfinite(value):
+            raise Refused.of(f"--set {name}: must be a finite non-zero number, got {text!r}")
+        setattr(request.constants, CONSTANT_FIELDS[name], value)
+    return request
+
+
+@contextlib.contextmanager
+def stack_for_call(client, nodes: tuple[str, ...], ready, params: Optional[dict] = None):
+    """Yield with `nodes` serving: a running stack where one answers, else one for this call.
+
+    A stack whose nodes are in the ROS graph but not yet all discovered is waited for, not
+    duplicated: two design services or sim nodes in one domain would answer the same call (two
+    monitors, two verdicts per jump). Discovery of a running node can take 3 s here, so the
+    graph is watched for as long as `jumpctl up` looks (stack.probe_seconds()) before a stack
+    is started for this call.
+    """
+    from jump_stack_pkg.client import poll_until
+    from jump_sim_pkg.ros.stack import START_WAIT, probe_seconds
+    if ready(DISCOVERY_WAIT):
+        yield
+        return
+    poll_until(lambda: bool(client.nodes_seen(nodes)),
+               max(0.0, probe_seconds() - DISCOVERY_WAIT), client.context)
+    seen = client.nodes_seen(nodes)
+    if seen:
+        if not ready(START_WAIT):
+            raise RuntimeError(f"{', '.join(seen)} running, but the rest of {', '.join(nodes)} "
+                               f"did not answer within {START_WAIT:g} s")
+        yield
+        return
+    from jump_sim_pkg.ros.stack import Stack
+    with Stack(nodes=nodes, params=params, log_file=subprocess.DEVNULL,
+               namespace=client.node.get_namespace()):
+        if not ready(START_WAIT):
+            raise RuntimeError(f"started {', '.join(nodes)} but they did not come up within "
+                               f"{START_WAIT:g} s")
+        yield
+
+
+def call_design(client, request: ComputeDesign.Request) -> dict:
+    """The design as a dict; Refused with the service's message when it says no."""
+    response = client.design(request, timeout_sec=10.0)
+    if response is None:
+        raise RuntimeError("the design service did not answer within 10 s")
+    if not response.success:
+        raise Refused.of(response.message)
+    return response
+
+
+def verdict_dict(verdict) -> dict:
+    """A JumpVerdict's fields as the JSON object's "verdict" (None: no verdict came)."""
+    if verdict is None:
+        return {"passed": False, "missing": True, "reason": "no verdict from the monitor"}
+    return {field: getattr(verdict, field) for field in verdict.get_fields_and_field_types()
+            if field not in ("header", "design_id")}
+
+
+def jump_report(design: dict, result: JumpResult, verdict) -> dict:
+    """The JSON object of `jumpctl jump`: design, sim and verdict."""
+    from jump_sim_pkg.ros.convert import result_to_dict
+    return {"design": design, "sim": result_to_dict(result), "verdict": verdict_dict(verdict)}
+
+
+def run_jump_call(client, args, on_state=None) -> tuple[int, dict]:
+    """Design, simulate and judge one jump through a ready stack; (exit status, report).
+    on_state(state dict), if given, gets the action's feedback as the jump runs."""
+    from jump_design_pkg import convert as design_convert
+    response = call_design(client, design_request(args))
+    landing = (SimSettings.LANDING_DEFAULT if args.landing is None
+               else int(LANDING_NAMES[args.landing]))
+    settings = SimSettings(force_scale=args.force_scale or 0.0, landing_mode=landing)
+    trajectory_file = getattr(args, "trajectory", None)
+    from jump_sim_pkg.ros.convert import state_to_dict
+    action_result = client.simulate(
+        response.design, settings, include_trajectory=bool(trajectory_file),
+        on_feedback=(lambda state: on_state(state_to_dict(state))) if on_state else None)
+    if action_result is None:
+        raise RuntimeError(f"no jump result: {client.last_failure}")
+    result = action_result.result
+    if result.status == JumpResult.STATUS_REJECTED:
+        raise Refused.of(result.message)
+    if trajectory_file:
+        write_trajectory(action_result.trajectory, trajectory_file)
+    verdict = client.verdict(response.design.design_id, timeout_sec=10.0)
+    report = jump_report(design_convert.design_msg_to_dict(response.design), result, verdict)
+    held = verdict is not None and verdict.passed
+    if args.strict:
+        held = held and verdict.leg_load_ok
+    return (EXIT_OK if held else EXIT_FAILED), report
+
+
+# After the verdict, a recording waits this long for what the nodes send about it last (the
+# verdict's /diagnostics status, the monitor's summary) [s].
+RECORD_TAIL = 1.2  # [s]
+
+
+# What a sweep through the stack publishes on: its rows' designs and results (the sweep node),
+# their verdicts and every node's status (the monitor).
+SWEEP_PUBLISHES = ("jump/design", "jump/result", "jump/verdict", "/diagnostics")
+JUMP_NODES = ("design_node", "sim_node", "monitor_node")  # what a jump goes through
+SWEEP_NODES = ("monitor_node", "sweep_node")  # and a sweep through the stack
+# A recording waits at most this long, before the work starts, to match the nodes'
+# publishers (3 s) and hear each node's status (one a second), so that what they publish is
+# in it.
+RECORD_WAIT = 8.0  # [s]
+
+
+def recorded_jump(client, args, on_state=None) -> tuple[int, dict]:
+    """run_jump_call with everything the stack publishes meanwhile recorded (--record)."""
+    from jump_stack_pkg.client import full_names
+    from jump_sim_pkg.ros.record import Recorder
+    with Recorder(client.node, args.record) as recorder:
+        recorder.wait_ready(full_names(client.node.get_namespace(), JUMP_NODES), RECORD_WAIT)
+        outcome = run_jump_call(client, args, on_state)
+        time.sleep(RECORD_TAIL)
+    say_recorded(recorder)
+    return outcome
+
+
+def say_recorded(recorder) -> None:
+    print(recorder.summary(), file=sys.stderr)
+
+
+def jump_here(args, namespace: str, on_state=None) -> tuple[int, dict]:
+    """The jump through a client of this process: the stack it discovers, or one it starts."""
+    from jump_stack_pkg.client import StackClient
+    with StackClient("jumpctl_jump", namespace=namespace) as client:
+        with stack_for_call(client, JUMP_NODES, client.stack_ready):
+            if args.record:
+                return recorded_jump(client, args, on_state)
+            return run_jump_call(client, args, on_state)
+
+
+def recorded_sweep(goal, points: list, args) -> list[dict]:
+    """A sweep goal of the grid `points` through the stack's sweep node (each row judged
+    there as the monitor judges, with the default tolerances; the stack's monitor judges them
+    too, on /jump/verdict), with everything the stack publishes meanwhile recorded (--record);
+    the rows done as run_sweep gives them. A Ctrl-C cancels the goal."""
+    import dataclasses
+    from jump_design_pkg import convert as design_convert
+    from jump_stack_pkg.client import full_names
+    from jump_stack_pkg.client import StackClient
+    from jump_sim_pkg.ros.record import Recorder
+    # signals stay this process's, so that a Ctrl-C can still cancel the goal over ROS
+    with StackClient("jumpctl_sweep", namespace=namespace_of(args),
+                     handle_signals=False) as client:
+        with stack_for_call(client, SWEEP_NODES, client.sweep_ready):
+            with Recorder(client.node, args.record) as recorder:
+                recorder.wait_ready(full_names(client.node.get_namespace(), SWEEP_NODES),
+                                    RECORD_WAIT, published=SWEEP_PUBLISHES)
+                with progress(len(points), "sweep") as bar:
+                    try:
+                        answer = client.sweep(goal, on_feedback=lambda feedback: bar.update(
+                            feedback.rows_done - bar.n))
+                    except KeyboardInterrupt:
+                        if client.last_sweep_goal is not None:
+                            client.wait(client.last_sweep_goal.cancel_goal_async(), 5.0)
+                        raise
+                if answer is None:
+                    raise RuntimeError(f"no sweep result: {client.last_failure or 'refused'}")
+                if not answer.success and not answer.results:
+                    raise Refused.of(answer.message)
+                time.sleep(RECORD_TAIL)
+        say_recorded(recorder)
+    def point(design_id: str) -> dict:  # a row's id ends in its index in the grid
+        return dataclasses.asdict(points[int(design_id.rsplit("-", 1)[1])])
+
+    return [{"point": point(result.design_id),
+             **jump_report(design_convert.design_msg_to_dict(result.design), result, verdict)}
+            for result, verdict in zip(answer.results, answer.verdicts)]

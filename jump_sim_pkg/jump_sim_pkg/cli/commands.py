@@ -1,0 +1,269 @@
+"""jumpctl's commands, one function each: design, export, jump, sweep, up and plot. Each
+returns its exit status; a refusal (Refused) and a fault (RuntimeError) go up to main()."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from typing import Optional
+
+from jump_design_pkg.errors import Refused
+from jump_design_pkg.quantities import SIZINGS
+from jump_msgs_defs.msg import JumpResult, SimSettings
+from jump_sim_pkg.cli.calls import (EXIT_FAILED, EXIT_OK, call_design, design_request,
+                                    jump_here, recorded_sweep, stack_for_call)
+from jump_sim_pkg.cli.checks import (check_out_file, check_out_folder, check_record, grid_arg,
+                                     namespace_of)
+from jump_sim_pkg.cli.output import (LiveLine, design_table, finite_or_none, jump_table,
+                                     progress, summary_line)
+from jump_sim_pkg.core.outcome import LANDING_NAMES
+
+
+def cmd_design(args) -> int:
+    from jump_design_pkg import convert as design_convert
+    request = design_request(args)
+    if args.service:
+        from jump_stack_pkg.client import DesignClient
+        with DesignClient("jumpctl_design", namespace=namespace_of(args)) as client:
+            with stack_for_call(client, ("design_node",), client.wait_for_service):
+                response = call_design(client, request)
+        design = design_convert.design_msg_to_dict(response.design)
+    else:  # the design library in this process: the answer the service gives with Table II
+        from jump_design_pkg import model
+        try:
+            answer, objective = design_convert.answer_request(request, model.Constants())
+        except Refused as error:
+            raise Refused.of(str(error)) from None
+        design = model.design_report(answer, objective, design_convert.new_design_id())
+    print(json.dumps(design, indent=2) if args.json else design_table(design))
+    return EXIT_OK
+
+
+def cmd_export(args) -> int:
+    """The designed robot as URDF and/or MJCF files in SI units (the design library, in this
+    process, as `design` answers it)."""
+    from jump_design_pkg import convert as design_convert
+    if args.urdf is None and args.mjcf is None:
+        raise Refused.of("export: give --urdf FILE, --mjcf FILE or both")
+    check_out_file(args.urdf, ".urdf", "--urdf")
+    check_out_file(args.mjcf, ".xml", "--mjcf")
+    from jump_design_pkg import model
+    try:
+        design, _ = design_convert.answer_request(design_request(args), model.Constants())
+    except Refused as error:
+        raise Refused.of(str(error)) from None
+    from jump_sim_pkg.core import export
+    from jump_sim_pkg.core.robot import RobotSpec
+    robot = RobotSpec.of_design(design)
+    try:
+        texts = {args.urdf: export.urdf(robot) if args.urdf else "",
+                 args.mjcf: export.mjcf(robot) if args.mjcf else ""}
+    except ValueError as error:  # a robot the sim cannot build (RobotSpec.check, timestep)
+        raise Refused.of(f"export: {error}") from None
+    for path, text in texts.items():
+        if path:
+            with open(path, "w", encoding="utf-8") as out:
+                out.write(text)
+            print(path)
+    return EXIT_OK
+
+
+def cmd_jump(args) -> int:
+    if args.force_scale is not None and not (math.isfinite(args.force_scale)
+                                             and args.force_scale > 0.0):
+        raise Refused.of(f"--force-scale: must be a finite number > 0, got {args.force_scale!r}")
+    if args.render is not None:
+        from jump_sim_pkg.core.render import MAX_SLOW_MOTION, MIN_SLOW_MOTION, SUFFIXES
+        check_out_file(args.render, SUFFIXES, "--render")
+        if not (math.isfinite(args.slow_motion)
+                and MIN_SLOW_MOTION <= args.slow_motion <= MAX_SLOW_MOTION):
+            raise Refused.of(f"--slow-motion: {MIN_SLOW_MOTION:g} to {MAX_SLOW_MOTION:g}, got "
+                          f"{args.slow_motion!r}")
+    check_out_file(args.trajectory, ".csv", "--trajectory")
+    check_record(args.record)
+    answer = None
+    line = LiveLine()
+    try:
+        # --record and --trajectory need a client of this process; JUMPCTL_NO_DAEMON=1 asks
+        # for one
+        if not (args.record or args.trajectory or os.environ.get("JUMPCTL_NO_DAEMON") == "1"):
+            from jump_sim_pkg.cli import daemon
+            portable = {key: value for key, value in vars(args).items() if key != "func"}
+            # a name that is no namespace has no daemon, and is refused below
+            answer = daemon.call(args.namespace, {"command": "jump", "args": portable},
+                                 on_feedback=line)
+        if answer is not None:  # `jumpctl up`'s daemon ran it
+            if "refused" in answer:
+                raise Refused.of(answer["refused"])
+            if "error" in answer:
+                raise RuntimeError(answer["error"])
+            status, report = answer["exit"], answer["report"]
+        else:
+            status, report = jump_here(args, namespace_of(args), line)
+    finally:
+        line.close()
+    print(json.dumps(report, indent=2) if args.json else jump_table(report))
+    if args.render and report["sim"]["status"] != JumpResult.STATUS_OK:
+        print(f"jumpctl: nothing rendered: the jump did not complete "
+              f"({report['sim']['message']})", file=sys.stderr)
+    elif args.render:
+        from jump_sim_pkg.core.render import VideoTooLong, render_jump
+        try:
+            render_jump(report, args.render, args.slow_motion)
+            print(f"rendered {args.render}", file=sys.stderr)
+        except VideoTooLong as error:  # known only once the run's duration is: the jump
+            print(f"jumpctl: nothing rendered: {error}", file=sys.stderr)  # stands, and its exit
+    return status
+
+
+def cmd_sweep(args) -> int:
+    from jump_sim_pkg.core import sweep
+    scheduler = args.scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
+    if args.workers is not None and not 1 <= args.workers <= sweep.MAX_WORKERS:
+        raise Refused.of(f"--workers: must be 1 to {sweep.MAX_WORKERS}, got {args.workers}")
+    if args.figure is not None:
+        if args.record:
+            raise Refused.of("--record: records a sweep of a grid, not --figure")
+        return _sweep_figure(args, scheduler)
+    check_out_file(args.out, ".jsonl" if args.json else ".csv")
+    check_record(args.record)
+    request = design_request(argparse.Namespace(jump_rate=None, leg_length=1.0, mass_rate=None,
+                                                set=args.set))
+    grid, settings, points = _sweep_plan(args, request)
+    workers = args.workers
+    if workers is None and scheduler is None and len(points) <= sweep.IN_PROCESS_ROWS:
+        workers = 1  # a cluster costs more to start than a handful of jumps take
+    start = time.perf_counter()
+    if args.record:
+        rows = _recorded_grid(args, grid, points, request, settings, workers, scheduler)
+    else:
+        with progress(len(points), "sweep") as bar:
+            rows = _on_cluster(lambda: sweep.run_sweep(points, settings, workers=workers,
+                                                       scheduler=scheduler,
+                                                       on_row=lambda row: bar.update(1)),
+                               scheduler)
+    wall = time.perf_counter() - start
+    _write_sweep_rows(rows, args)
+    print(summary_line(sweep.summary(rows, wall), args.out), file=sys.stderr)
+    return EXIT_OK if all(row["verdict"]["passed"] for row in rows) else EXIT_FAILED
+
+
+def _sweep_plan(args, request):
+    """The grid, the shared settings and the points of a grid sweep, each checked so that a
+    bad argument is refused before anything runs."""
+    from jump_design_pkg import convert as design_convert
+    from jump_design_pkg import model
+    from jump_sim_pkg.core import sweep
+    constants = design_convert.constants_from_msg(request.constants, model.Constants())
+    if args.leg_length is None:
+        raise Refused.of("--leg-length: required")
+    grid = sweep.Grid(leg_length=grid_arg("--leg-length", args.leg_length),
+                      jump_rate=grid_arg("--jump-rate", args.jump_rate),
+                      force_mass_rate=grid_arg("--force-mass-rate", args.force_mass_rate),
+                      mass_rate=grid_arg("--mass-rate", args.mass_rate) or [0.0],
+                      force_scale=grid_arg("--force-scale", args.force_scale) or [1.0])
+    config = sweep.DEFAULT_CONFIG
+    if args.landing is not None:
+        import dataclasses
+        config = dataclasses.replace(config, landing=LANDING_NAMES[args.landing])
+    settings = sweep.SweepSettings(constants=constants, config=config, sizing=args.sizing)
+    try:
+        points = grid.points()
+        settings.check()
+    except Refused as error:
+        raise Refused.of(str(error)) from None
+    return grid, settings, points
+
+
+def _recorded_grid(args, grid, points, request, settings, workers: Optional[int],
+                   scheduler: Optional[str]) -> list:
+    """The rows of the grid as the stack's sweep node answers them, recorded into --record."""
+    from jump_msgs_defs.action import SimulateSweep
+    goal = SimulateSweep.Goal(
+        leg_length=grid.leg_length, jump_rate=grid.jump_rate,
+        force_mass_rate=grid.force_mass_rate, mass_rate=grid.mass_rate,
+        force_scale=grid.force_scale, constants=request.constants,
+        sizing=SIZINGS.index(args.sizing), workers=workers or 0, scheduler=scheduler or "",
+        settings=SimSettings(landing_mode=int(settings.config.landing) if args.landing else 0))
+    return recorded_sweep(goal, points, args)
+
+
+def _write_sweep_rows(rows, args) -> None:
+    """Write the rows to --out (or stdout): CSV, or with --json one JSON object per row."""
+    import csv
+    from jump_sim_pkg.core import sweep
+    out = open(args.out, "w", newline="") if args.out else sys.stdout
+    try:
+        if args.json:
+            for row in rows:
+                print(json.dumps(finite_or_none({key: row[key] for key in
+                                                  ("design", "sim", "verdict")})), file=out)
+        else:
+            writer = csv.writer(out)
+            writer.writerow(sweep.header())
+            writer.writerows(sweep.table_row(row) for row in rows)
+    finally:
+        if out is not sys.stdout:
+            out.close()
+
+
+def _on_cluster(work, scheduler: Optional[str]):
+    """work(), with a scheduler that cannot be reached or parsed reported in one line."""
+    from jump_sim_pkg.core.sweep import Refused
+    try:
+        return work()
+    except Refused as error:
+        raise Refused.of(str(error)) from None
+    except ValueError as error:  # a malformed address
+        raise Refused.of(f"--scheduler {scheduler!r}: {error}") from None
+    except (OSError, TimeoutError) as error:
+        raise RuntimeError(f"the Dask scheduler {scheduler!r} cannot be reached: "
+                           f"{type(error).__name__}: {error}") from None
+
+
+def _sweep_figure(args, scheduler: Optional[str]) -> int:
+    import pathlib
+    from jump_sim_pkg.core import sweep, sweep_figures
+    from jump_sim_pkg.core.jump import Status
+    if args.figure not in sweep_figures.FIGURES:
+        raise Refused.of(f"--figure: one of {sorted(sweep_figures.FIGURES)}, got {args.figure}")
+    out_dir = pathlib.Path(args.out or "out/plots")
+    check_out_folder(str(out_dir))
+    total = len(sweep_figures.FIGURES[args.figure][1]())
+    start = time.perf_counter()
+    with progress(total, f"Fig. {args.figure}") as bar:
+        path, rows = _on_cluster(lambda: sweep_figures.write_figure(
+            args.figure, out_dir, args.workers, scheduler, on_row=lambda row: bar.update(1)),
+            scheduler)
+    print(summary_line(sweep.summary(rows, time.perf_counter() - start), None),
+          file=sys.stderr)
+    print(path)
+    # The prediction held where the row passed, and where the equations say the robot cannot
+    # jump (J <= 0) and MuJoCo kept it on the ground.
+    held = all(row["verdict"]["passed"] or (row["sim"]["status"] == Status.NO_JUMP
+                                            and row["design"].get("J_hat", 1.0) <= 0.0)
+               for row in rows)
+    return EXIT_OK if held else EXIT_FAILED
+
+
+def cmd_up(args) -> int:
+    from jump_sim_pkg.cli.up import run_foreground
+    from jump_sim_pkg.ros.stack import stack_params
+    check_record(args.record)
+    try:
+        params = stack_params(args.param, args.params_file)
+    except ValueError as error:
+        raise Refused.of(str(error)) from None
+    return run_foreground(args.auto, params, namespace_of(args), args.record)
+
+
+def cmd_plot(args) -> int:
+    check_out_folder(args.out)
+    from jump_design_pkg.plots import write_all
+    for path in write_all(args.out):
+        print(path)
+    return EXIT_OK

@@ -1,0 +1,209 @@
+"""How MuJoCo advances a jump: steps in chunks run in C with nothing decided between them,
+the state samples and phase events on their schedule, real-time pacing, the periodic checks
+(divergence, cancel, the run's limits), a step shortened so that an event falls on its end,
+and the stretches stepped with the leg held. What happens in the jump (its phases) is
+jump.py's; it asks this stepper to advance and the simulation (simulation.py) what it sees.
+No ROS."""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Callable, Optional
+
+import mujoco
+
+from jump_sim_pkg.core.outcome import JumpOutcome, Phase, Sample
+from jump_sim_pkg.core.simulation import JumpSimulation
+
+# Steps taken in C between state samples while no event is near, at most [-]; also how often
+# the periodic checks run (divergence, cancel, real-time pacing, run limits): every CHUNK_STEPS
+# steps, or every CHUNK_STEPS fine steps' worth of sim time, whichever comes first (a coarse
+# flight step is a hundredth of sqrt(l/g): 256 of them would leave a whole flight unpaced).
+CHUNK_STEPS = 256  # [-]
+# Most steps one run may take: a robot whose time scales need more is refused rather than
+# left to run for hours.
+MAX_STEPS = 5_000_000  # [-]
+# A paced run sleeps at most this long at a time before it asks whether to stop [s].
+PACE_SLICE = 0.05  # [s]
+# A run whose phase lasts longer than this in wall time sends its phase event again [s].
+HEARTBEAT_PERIOD = 1.0  # [s]
+
+
+class Cancelled(Exception):
+    """Raised inside a run when its should_stop callback answers True."""
+
+
+class RunLimit(Exception):
+    """Raised inside a run that reached its sim-time limit or MAX_STEPS."""
+
+
+class Pacer:
+    """Holds a run to real_time_factor x wall-clock time (0 = free running).
+
+    It sleeps in slices of at most PACE_SLICE and asks should_stop between them, so a slow
+    run stays cancellable however long one step is held."""
+
+    def __init__(self, factor: float, time_unit: float,
+                 should_stop: Optional[Callable[[], bool]] = None,
+                 on_slice: Optional[Callable[[], None]] = None) -> None:
+        self.factor = factor
+        self.time_unit = time_unit
+        self.should_stop = should_stop
+        self.on_slice = on_slice  # called after each slice of sleep
+        self.start = time.perf_counter()
+
+    def wait(self, sim_time: float) -> None:
+        if self.factor <= 0.0:
+            return
+        due = self.start + sim_time * self.time_unit / self.factor
+        while True:
+            ahead = due - time.perf_counter()
+            if ahead <= 0.0:
+                return
+            time.sleep(min(ahead, PACE_SLICE))
+            if self.should_stop is not None and self.should_stop():
+                raise Cancelled()
+            if self.on_slice is not None:
+                self.on_slice()
+
+
+class Stepper:
+    """Advances one run's simulation (scaled units) and says what happened on the way: the
+    state samples (on_sample), the phase events (on_phase), the steps taken by phase."""
+
+    def __init__(self, sim: JumpSimulation, outcome: JumpOutcome, t_end: float,
+                 on_sample: Optional[Callable[[Sample], None]] = None,
+                 on_phase: Optional[Callable[[Sample], None]] = None,
+                 should_stop: Optional[Callable[[], bool]] = None) -> None:
+        self.sim = sim
+        # MuJoCo's model, data and options, held for the step loop
+        self._model, self._data, self._opt = sim.model, sim.data, sim.model.opt
+        self.out = outcome
+        self.t_end = t_end  # [scaled sim time] the run's limit
+        self.on_sample = on_sample
+        self.on_phase = on_phase
+        self.should_stop = should_stop
+        self.phase = Phase.CROUCHED
+        self.steps = 0
+        self.flight_steps = 0
+        self.phase_started_at = 0  # [steps] when the current phase began
+        self.next_housekeeping = 0  # [steps]
+        self.next_housekeeping_time = 0.0  # [scaled sim time]
+        period = sim.config.sample_period
+        self.sample_dt = period / sim.scale.time if period > 0 else math.inf
+        self.next_sample = 0.0
+        # Paced runs wait for the wall clock at each sample and phase event, not only at the
+        # periodic checks: those come every ~20 ms of sim time, and the samples in between
+        # would go out in a burst that a reader of depth 5 mostly drops.
+        self.pacer = Pacer(sim.config.real_time_factor, sim.scale.time, should_stop,
+                           self.heartbeat)
+        self.last_event = time.perf_counter()  # [s] wall time of the last phase event
+        self.paced = sim.config.real_time_factor > 0.0
+        self.next_poll = time.perf_counter()
+
+    def step(self, steps: int = 1) -> None:
+        """`steps` steps in one C call (which releases the GIL); then the state sample if one
+        fell due, and the periodic checks if they did."""
+        mujoco.mj_step(self._model, self._data, nstep=steps)
+        self.steps += steps
+        now = self._data.time
+        if now >= self.next_sample:
+            # the next period on, or now: a step longer than the period (mid-stroke) does not
+            # leave the schedule behind, to catch up later in a burst
+            self.next_sample = max(self.next_sample + self.sample_dt, now)
+            if self.on_sample is not None:
+                if self.paced:  # no sample before its wall-clock time
+                    self.pacer.wait(now)
+                self.on_sample(self.sim.sample(self.phase))
+        if self.steps >= self.next_housekeeping or now >= self.next_housekeeping_time:
+            self.housekeeping()
+
+    def flight_step(self) -> None:
+        """One step counted as a coarse flight step too."""
+        self.step()
+        self.flight_steps += 1
+
+    def chunk_size(self, most: int) -> int:
+        """How many steps may go in one C call: at most `most` and CHUNK_STEPS, ending with the
+        step that reaches the next state sample, at least one."""
+        chunk = min(most, CHUNK_STEPS)
+        if self.next_sample < math.inf:
+            chunk = min(chunk, math.ceil((self.next_sample - self._data.time)
+                                         / self._opt.timestep))
+        return max(chunk, 1)
+
+    def advance(self, most: int) -> None:
+        """Up to `most` steps with nothing to watch, in one C call where it can."""
+        self.step(self.chunk_size(most))
+
+    def step_within(self, h: float) -> None:
+        """One fine step, or one of h [scaled] where 0 < h < dt: an event that would fall
+        inside the step then falls on its end."""
+        sim = self.sim
+        if 0.0 < h < sim.dt:
+            self._opt.timestep = h
+            self.step()
+            self._opt.timestep = sim.dt
+        else:
+            self.step()
+
+    def held_steps(self, count: int) -> float:
+        """`count` RK4 steps of mid_stroke_dt with the leg held (none if fewer than 2), in
+        chunks that samples may cut: the count is fixed before, so what the run measures does
+        not depend on the sample rate. The peak leg load [scaled] on the way."""
+        sim = self.sim
+        peak = 0.0
+        if count < 2:
+            return peak
+        sim.hold_leg()
+        end = self.steps + count
+        while self.steps < end:
+            self.step(self.chunk_size(end - self.steps))
+            peak = max(peak, sim.leg_force())
+        sim.release_leg()
+        return peak
+
+    def heartbeat(self) -> None:
+        """The current phase again, when none has gone out for HEARTBEAT_PERIOD of wall time:
+        a watcher can tell a slow run from a dead one."""
+        if self.on_phase is not None and time.perf_counter() - self.last_event >= HEARTBEAT_PERIOD:
+            self.last_event = time.perf_counter()
+            self.emit(self.on_phase)
+
+    def housekeeping(self) -> None:
+        self.heartbeat()
+        self.next_housekeeping = self.steps + CHUNK_STEPS
+        self.next_housekeeping_time = self._data.time + CHUNK_STEPS * self.sim.dt
+        self.sim.check_finite()
+        self.pacer.wait(self._data.time)
+        if self.should_stop is not None and time.perf_counter() >= self.next_poll:
+            self.next_poll = time.perf_counter() + 1e-3
+            if self.should_stop():
+                raise Cancelled()
+        if self._data.time > self.t_end or self.steps > MAX_STEPS:
+            raise RunLimit()
+
+    def emit(self, callback) -> None:
+        if callback is not None:
+            callback(self.sim.sample(self.phase))
+
+    def enter(self, phase: Phase) -> None:
+        """The run is in `phase` from now: its event goes out (paced: at its wall time)."""
+        self.count_phase_steps()
+        self.phase = phase
+        if self.paced:
+            self.pacer.wait(self._data.time)
+        self.emit(self.on_phase)
+        self.last_event = time.perf_counter()
+
+    def count_phase_steps(self) -> None:
+        """Add the steps since the last phase change to the phase they were taken in."""
+        name = self.phase.name
+        self.out.steps_by_phase[name] = (self.out.steps_by_phase.get(name, 0)
+                                         + self.steps - self.phase_started_at)
+        self.phase_started_at = self.steps
+
+    def seconds(self) -> float:
+        """The sim time [s]."""
+        return self._data.time * self.sim.scale.time

@@ -1,0 +1,399 @@
+"""Sweeps by simulation: many designs, each designed, jumped and judged. Pure Python, no ROS.
+
+Each row is what `jumpctl jump --json` prints for that design: the design as the library
+answers it (`design`), the jump measured by the same core the sim node runs (`sim`), and the
+verdict of the same function and tolerances the monitor uses (`verdict`); plus the inputs
+(`point`) and the row's index. A design the library refuses, one that cannot jump, a diverged
+run: each is a row with a status and a reason, never an exception that ends the sweep.
+
+Runs in this process (`workers=1`) or on Dask distributed: a local cluster started for the
+sweep (one single-threaded worker process per core) or an existing scheduler's. Rows come back
+in input order whatever order they finish in; a worker lost mid-sweep costs nothing but time
+(Dask runs its batches again elsewhere) and each row is kept once, by its index.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import itertools
+import math
+import os
+import time
+from typing import Callable, Iterable, Optional, Sequence
+
+from jump_design_pkg.errors import Refused
+from jump_design_pkg import model, quantities
+from jump_sim_pkg.core.jump import SimConfig, Status, run_jump
+from jump_sim_pkg.core.report import sim_report
+from jump_sim_pkg.core.robot import RobotSpec
+from jump_sim_pkg.core.verdict import TOLERANCE_NAMES, Tolerances, judge_run
+
+# Most rows one sweep may have: 100 000 jumps are about an hour on two cores (bench/). A larger
+# design space goes as several sweeps, or on a cluster of your own, in several sweeps.
+MAX_ROWS = 100_000  # [-]
+# Designs per Dask task: enough that scheduling (about 1 ms a task) stays under 5 % of the work
+# (10-40 ms a design), few enough that rows keep arriving for the progress bar and feedback:
+# about TASKS_PER_WORKER tasks for each worker, within [1, MAX_BATCH] designs each.
+TASKS_PER_WORKER = 8  # [-]
+MAX_BATCH = 32  # [designs]
+# Most local workers a sweep starts: each is a process of its own (a cluster of your own,
+# --scheduler, for more).
+MAX_WORKERS = 64  # [-]
+# Sweeps of at most this many rows run in the caller's process unless told otherwise: starting
+# a local cluster (about 1.5 s here) costs more than they take.
+IN_PROCESS_ROWS = 4  # [-]
+# A sweep's default simulation: no state samples (nobody reads them), the sim node's landing.
+DEFAULT_CONFIG = SimConfig(sample_period=0.0)
+FORCE_SCALE_RANGE = (1e-6, 1e3)  # [-], as the sim node's parameter
+# sim.status of a row that never ran (its Dask task failed); not one of JumpResult.STATUS_*.
+ERROR_STATUS = -1
+GRID_FIELDS = ("jump_rate", "force_mass_rate", "leg_length", "mass_rate", "force_scale")
+
+
+@dataclasses.dataclass(frozen=True)
+class DesignPoint:
+    """One design request of a sweep: a ComputeDesign request and the force the actuator gives.
+
+    Exactly one of jump_rate and force_mass_rate is > 0; mass_rate 0 asks for the optimum."""
+
+    leg_length: float  # l [m]
+    jump_rate: float = 0.0  # J^ to reach [-]
+    force_mass_rate: float = 0.0  # F^ available [-]
+    mass_rate: float = 0.0  # m^ [-]; 0 = the optimum
+    force_scale: float = 1.0  # the actuator delivers force_scale * F [-]
+
+
+@dataclasses.dataclass(frozen=True)
+class Grid:
+    """The cartesian product of values per field; each field's values in the order given.
+
+    The rows run over the fields in GRID_FIELDS order, the last varying fastest."""
+
+    leg_length: Sequence[float]
+    jump_rate: Sequence[float] = ()
+    force_mass_rate: Sequence[float] = ()
+    mass_rate: Sequence[float] = (0.0,)
+    force_scale: Sequence[float] = (1.0,)
+
+    def size(self) -> int:
+        return math.prod(max(1, len(getattr(self, name))) for name in GRID_FIELDS)
+
+    def points(self) -> list[DesignPoint]:
+        """The grid's design points, checked (Refused names the first bad field)."""
+        self.check()
+        axes = {name: list(getattr(self, name)) or [0.0] for name in GRID_FIELDS}
+        return [DesignPoint(**dict(zip(GRID_FIELDS, values)))
+                for values in itertools.product(*(axes[name] for name in GRID_FIELDS))]
+
+    def check(self) -> None:
+        """Raise Refused unless every value is finite and in the range its field allows,
+        exactly one of jump_rate and force_mass_rate is given, and the grid is not too large."""
+        bounds = {"leg_length": model.LEG_LENGTH_RANGE, "jump_rate": model.JUMP_RATE_RANGE,
+                  "force_mass_rate": model.FORCE_MASS_RATE_RANGE,
+                  "mass_rate": model.MASS_RATE_RANGE, "force_scale": FORCE_SCALE_RANGE}
+        for name in GRID_FIELDS:
+            values = list(getattr(self, name))
+            if name in ("leg_length", "mass_rate", "force_scale") and not values:
+                raise Refused(name, "no values: give at least one")
+            low, high = bounds[name]
+            for value in values:
+                if not isinstance(value, (int, float)) or not math.isfinite(value):
+                    raise Refused(name, f"must be finite numbers, got {value!r}")
+                if name == "mass_rate" and value == 0.0:
+                    continue  # the optimum
+                if not low <= value <= high:
+                    raise Refused(name, f"{value!r} is outside [{low:g}, {high:g}]")
+        if bool(self.jump_rate) == bool(self.force_mass_rate):
+            raise Refused("jump_rate", "give values for exactly one of jump_rate and "
+                            "force_mass_rate")
+        if self.size() > MAX_ROWS:
+            raise Refused("grid", f"{self.size()} designs; at most {MAX_ROWS} in one sweep")
+
+
+@dataclasses.dataclass(frozen=True)
+class SweepSettings:
+    """What every row of a sweep shares."""
+
+    constants: model.Constants = model.Constants()
+    config: SimConfig = DEFAULT_CONFIG  # force_scale comes from each point
+    tolerances: Tolerances = Tolerances()
+    id_prefix: str = "sweep-"  # row i's design id is f"{id_prefix}{i}"
+    sizing: str = "paper"  # how every row's leg is sized, one of model.SIZINGS
+    # A given m^ whose F^ cannot lift the body (the paper's point A) is refused by the library;
+    # with this set, its robot is built anyway and jumped, so the simulation shows it stays down.
+    simulate_unliftable: bool = False
+
+    def check(self) -> None:
+        """Raise Refused naming the first bad constant or setting."""
+        if self.sizing not in model.SIZINGS:
+            raise Refused("sizing", f"must be one of {', '.join(model.SIZINGS)}, "
+                            f"got {self.sizing!r}")
+        try:
+            model.check_constants(self.constants)
+        except Refused as error:
+            raise Refused(error.field, error.reason) from None
+        try:
+            dataclasses.replace(self.config, force_scale=1.0).check()
+        except ValueError as error:
+            field, _, reason = str(error).partition(": ")
+            raise Refused(f"settings.{field}", reason) from None
+        for name in TOLERANCE_NAMES:
+            value = getattr(self.tolerances, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise Refused(f"tolerances.{name}", f"must be finite and >= 0, got {value!r}")
+
+
+def run_point(point: DesignPoint, settings: SweepSettings, index: int = 0) -> dict:
+    """One row: design the point, jump it, judge it. Never raises for a fault of the design."""
+    design_id = f"{settings.id_prefix}{index}"
+    start = time.perf_counter()
+    try:
+        design, objective = model.solve_design(
+            point.leg_length, jump_rate=point.jump_rate, mass_rate=point.mass_rate,
+            force_mass_rate=point.force_mass_rate, c=settings.constants,
+            sizing=settings.sizing)
+    except Refused as error:
+        design = _unliftable(point, settings) if settings.simulate_unliftable else None
+        if design is None:
+            return _unsimulated_row(index, point, design_id, int(Status.REJECTED),
+                                    f"design refused: {error}",
+                                    f"the design was refused: {error}",
+                                    wall_time=time.perf_counter() - start)
+        objective = 0
+    report = model.design_report(design, objective, design_id)
+    config = dataclasses.replace(settings.config, force_scale=point.force_scale)
+    outcome = run_jump(RobotSpec.of_design(design), config)
+    sim = sim_report(outcome, report["l_acc"], report["P_buc"])
+    verdict = judge_run(report, sim, settings.tolerances)  # as the monitor judges it
+    return {"index": index, "point": dataclasses.asdict(point), "design": report, "sim": sim,
+            "verdict": verdict}
+
+
+def _unliftable(point: DesignPoint, settings: SweepSettings) -> Optional[model.Design]:
+    """The robot of a given m^ and F^ that cannot lift its body, if that is all that is wrong."""
+    if not (point.force_mass_rate > 0.0 and point.mass_rate > 0.0):
+        return None
+    design = model.design_for_force_mass_rate(point.force_mass_rate, point.mass_rate,
+                                              point.leg_length, settings.constants)
+    finite = all(math.isfinite(value) for key, value in design.scalar().items()
+                 if key not in ("v_acc", "v_jum", "h_max", "t_acc", "power_peak",
+                                "specific_power", "P_land", "P_land_locked",
+                                "margin_landing", "margin_landing_locked"))  # NaN where it cannot lift: by definition
+    return design if finite and float(design.rho_act) > 0.0 and design.J_hat <= 0.0 else None
+
+
+def _unsimulated_row(index: int, point: DesignPoint, design_id: str, status: int,
+                     message: str, reason: str, missing: bool = False,
+                     wall_time: float = 0.0) -> dict:
+    """A row with no jump: a design refused (STATUS_REJECTED), or a batch Dask could not run
+    (ERROR_STATUS: it gave up after workers died running it)."""
+    return {"index": index, "point": dataclasses.asdict(point), "design": {"design_id": design_id},
+            "sim": {"status": status, "message": message, "steps": 0, "flight_steps": 0,
+                    "wall_time": wall_time},
+            "verdict": {"passed": False, "missing": missing, "reason": f"FAIL: {reason}"}}
+
+
+def run_batch(points: Sequence[DesignPoint], first_index: int,
+              settings: SweepSettings) -> list[dict]:
+    """Rows first_index, first_index + 1, ... of a sweep; a Dask task."""
+    return [run_point(point, settings, first_index + i) for i, point in enumerate(points)]
+
+
+def batch_size(rows: int, workers: int) -> int:
+    """Designs per task for `rows` designs on `workers` workers (see TASKS_PER_WORKER)."""
+    return max(1, min(MAX_BATCH, math.ceil(rows / (TASKS_PER_WORKER * max(1, workers)))))
+
+
+OnRow = Callable[[dict], None]
+
+
+def run_sweep(points: Sequence[DesignPoint], settings: SweepSettings = SweepSettings(), *,
+              workers: Optional[int] = None, scheduler: Optional[str] = None,
+              on_row: Optional[OnRow] = None,
+              should_stop: Optional[Callable[[], bool]] = None) -> list[Optional[dict]]:
+    """Every point's row, in input order.
+
+    workers=1 without a scheduler runs here, one after the other. Otherwise on Dask: the
+    scheduler at `scheduler` (an address, e.g. tcp://host:8786), else a local cluster of
+    `workers` processes (default: one per core) started for this sweep. on_row gets each row
+    as it completes (in completion order). should_stop is asked between rows: once it answers
+    True, nothing more is started, pending work is cancelled and the rows not done are None.
+    """
+    settings.check()
+    rows: list[Optional[dict]] = [None] * len(points)
+    if not points:
+        return rows
+    if scheduler is None and workers == 1:
+        for index, point in enumerate(points):
+            if should_stop is not None and should_stop():
+                break
+            rows[index] = run_point(point, settings, index)
+            if on_row is not None:
+                on_row(rows[index])
+        return rows
+    with _dask_client(workers, scheduler) as client:
+        _run_on_dask(client, points, settings, rows, on_row, should_stop)
+    return rows
+
+
+@contextlib.contextmanager
+def _dask_client(workers: Optional[int], scheduler: Optional[str]):
+    """A distributed Client: of the scheduler given, or of a local cluster made for the sweep."""
+    from distributed import Client, LocalCluster
+    if scheduler is not None:
+        with Client(scheduler, timeout="10s") as client:
+            yield client
+        return
+    n = workers or len(os.sched_getaffinity(0)) or 1
+    if n > MAX_WORKERS:
+        raise Refused("workers", f"{n}; at most {MAX_WORKERS} local workers")
+    # Processes, one thread each: MuJoCo's steps hold the GIL between C calls, so threads of
+    # one process would take turns. No dashboard: nobody is asked to open it.
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        yield client
+
+
+def _run_on_dask(client, points: Sequence[DesignPoint], settings: SweepSettings,
+                 rows: list[Optional[dict]], on_row: Optional[OnRow],
+                 should_stop: Optional[Callable[[], bool]]) -> None:
+    from distributed import as_completed
+    workers = max(1, len(client.scheduler_info(n_workers=-1).get("workers", {})))
+    size = batch_size(len(points), workers)
+    settings_future = client.scatter(settings, broadcast=True)
+    futures = [client.submit(run_batch, list(points[start:start + size]), start,
+                             settings_future, pure=False)
+               for start in range(0, len(points), size)]
+    first = {future.key: start for future, start in zip(futures, range(0, len(points), size))}
+    completed = as_completed(futures)
+    try:
+        for future in completed:
+            try:
+                batch = future.result()
+            except Exception as error:  # noqa: BLE001 - a lost task is rows with a reason
+                start = first[future.key]
+                reason = f"not simulated: the sweep's task failed: {type(error).__name__}: {error}"
+                batch = [_unsimulated_row(start + i, point, f"{settings.id_prefix}{start + i}",
+                                          ERROR_STATUS, reason, reason, missing=True)
+                         for i, point in enumerate(points[start:start + size])]
+            for row in batch:
+                if rows[row["index"]] is None:  # each row once, whoever ran its batch
+                    rows[row["index"]] = row
+                    if on_row is not None:
+                        on_row(row)
+            if should_stop is not None and should_stop():
+                break
+    finally:
+        client.cancel([future for future in futures if not future.done()])
+
+
+def grid_values(text: str) -> list[float]:
+    """Values from the command line: a number, a comma list (0.4,2) or a range
+    START:STOP:COUNT[:lin|:log] (both ends included); ValueError says what is wrong."""
+    text = text.strip()
+    if ":" in text:
+        parts = text.split(":")
+        if len(parts) not in (3, 4):
+            raise ValueError(f"{text!r}: a range is START:STOP:COUNT[:lin|:log]")
+        spacing = parts[3] if len(parts) == 4 else "lin"
+        if spacing not in ("lin", "log"):
+            raise ValueError(f"{text!r}: spacing must be lin or log, got {spacing!r}")
+        try:
+            start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+        except ValueError:
+            raise ValueError(f"{text!r}: START and STOP must be numbers, COUNT an integer") \
+                from None
+        if not (math.isfinite(start) and math.isfinite(stop)):
+            raise ValueError(f"{text!r}: START and STOP must be finite")
+        if count < 1 or count > MAX_ROWS:
+            raise ValueError(f"{text!r}: COUNT must be 1 to {MAX_ROWS}")
+        if count == 1:
+            return [start]
+        if spacing == "log":
+            if start <= 0.0 or stop <= 0.0:
+                raise ValueError(f"{text!r}: a log range needs START and STOP > 0")
+            ratio = (stop / start) ** (1.0 / (count - 1))
+            values = [start * ratio ** i for i in range(count)]
+        else:
+            values = [start + (stop - start) * i / (count - 1) for i in range(count)]
+        values[-1] = stop  # exactly the end the user wrote
+        return values
+    values = []
+    for item in text.split(","):
+        try:
+            values.append(float(item))
+        except ValueError:
+            raise ValueError(f"{text!r}: not a number: {item.strip()!r}") from None
+    return values
+
+
+# --- the table ------------------------------------------------------------------------------
+
+@dataclasses.dataclass(frozen=True)
+class Column:
+    name: str  # CSV header, with the unit appended
+    unit: str
+    section: str  # the row's part it comes from: point, design, sim or verdict
+    key: str
+
+
+def _columns() -> tuple[Column, ...]:
+    inputs = [Column(f"requested_{name}", "-" if name != "leg_length" else "m", "point", name)
+              for name in GRID_FIELDS]
+    design = [Column(q.key, q.unit, "design", q.key) for q in quantities.DESIGN
+              if q.key in ("m_hat", "M", "d", "F", "F_hat", "P_buc", "P_str",
+                           "margin_stroke", "P_land", "margin_landing", "P_land_locked")]
+    checked = []
+    for name, predicted, unit in (("h_max", "h_max", "m"), ("jump_rate", "J_hat", "-"),
+                                  ("v_liftoff", "v_jum", "m/s"), ("e_los", "e_los", "-")):
+        checked += [Column(f"predicted_{name}", unit, "design", predicted),
+                    Column(f"measured_{name}", unit, "sim", name),
+                    Column(f"{name}_rel_error", "-", "verdict", f"{name}_rel_error")]
+    loads = [Column("peak_leg_load_stroke", "N", "sim", "peak_leg_load_stroke"),
+             Column("leg_load_margin_stroke", "-", "sim", "leg_load_margin_stroke"),
+             Column("peak_leg_load_landing", "N", "sim", "peak_leg_load_landing"),
+             Column("leg_load_margin_landing", "-", "sim", "leg_load_margin_landing"),
+             Column("stroke_load_rel_error", "-", "verdict", "stroke_load_rel_error"),
+             Column("landing_load_rel_error", "-", "verdict", "landing_load_rel_error")]
+    outcome = [Column("status", "", "sim", "status"), Column("passed", "", "verdict", "passed"),
+               Column("leg_load_ok", "", "verdict", "leg_load_ok"),
+               Column("steps", "-", "sim", "steps"),
+               Column("flight_steps", "-", "sim", "flight_steps"),
+               Column("wall_time", "s", "sim", "wall_time"),
+               Column("design_id", "", "design", "design_id"),
+               Column("reason", "", "verdict", "reason")]
+    return tuple(inputs + design + checked + loads + outcome)
+
+
+COLUMNS = _columns()
+
+
+def header() -> list[str]:
+    """The CSV header: each column's name with its unit in brackets ([-] for a pure number)."""
+    return [f"{c.name} [{c.unit}]" if c.unit else c.name for c in COLUMNS]
+
+
+def table_row(row: dict) -> list:
+    """A row's CSV cells; the status by name, empty where the row has no such figure."""
+    cells = []
+    for c in COLUMNS:
+        value = row[c.section].get(c.key, "")
+        if c.key == "status":
+            value = Status(value).name if value != ERROR_STATUS else "ERROR"
+        cells.append(value)
+    return cells
+
+
+def summary(rows: Iterable[Optional[dict]], wall_time: float) -> dict:
+    """Rows, passed, failed, worst |h_max error| and worst landing margin, wall time [s]."""
+    done = [row for row in rows if row is not None]
+    errors = [abs(row["verdict"]["h_max_rel_error"]) for row in done
+              if math.isfinite(row["verdict"].get("h_max_rel_error", math.inf))
+              and row["sim"]["status"] == Status.OK]
+    margins = [row["sim"]["leg_load_margin_landing"] for row in done
+               if row["sim"].get("leg_load_margin_landing", 0.0) > 0.0]
+    passed = sum(bool(row["verdict"]["passed"]) for row in done)
+    return {"rows": len(done), "passed": passed, "failed": len(done) - passed,
+            "worst_abs_h_max_rel_error": max(errors, default=math.nan),
+            "worst_landing_margin": min(margins, default=math.nan), "wall_time": wall_time}

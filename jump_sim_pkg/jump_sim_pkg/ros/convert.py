@@ -1,0 +1,144 @@
+"""Conversions between jump_msgs_defs messages and the pure sim core (no rclpy)."""
+
+from __future__ import annotations
+
+import array
+import math
+import operator
+
+from builtin_interfaces.msg import Time
+from jump_msgs_defs.msg import Design as DesignMsg
+from jump_msgs_defs.msg import JumpResult, JumpState, JumpTrajectory, JumpVerdict, SimSettings
+
+from jump_sim_pkg.core.outcome import JumpOutcome, Sample
+from jump_sim_pkg.core.report import MEASURED_KEYS, settings_report, sim_report
+
+
+# Fields of the Design message the robot is built from, and the RobotSpec field each fills.
+_ROBOT_FIELDS = {"leg_length": "leg_length", "stroke": "stroke", "leg_diameter": "leg_diameter",
+                 "body_mass": "body_mass", "leg_mass": "leg_mass", "force": "force",
+                 "leg_axial_stiffness": "axial_stiffness"}
+
+
+def robot_from_design(design: DesignMsg):
+    """The physical RobotSpec of a Design message; ValueError names the first bad field."""
+    from jump_sim_pkg.core.robot import RobotSpec  # MuJoCo: only the sim node builds robots
+    values = {}
+    for field, spec_field in _ROBOT_FIELDS.items():
+        value = float(getattr(design, field))
+        if not (math.isfinite(value) and value > 0.0):
+            raise ValueError(f"design.{field}: must be a finite number > 0, got {value!r}")
+        values[spec_field] = value
+    g = float(design.constants.g)
+    if not (math.isfinite(g) and g > 0.0):
+        raise ValueError(f"design.constants.g: must be a finite number > 0, got {g!r}")
+    foot = {"foot_stiffness": float(design.constants.k_foot),
+            "foot_damping_ratio": float(design.constants.zeta_foot)}
+    if foot["foot_damping_ratio"] == 0.0 and foot["foot_stiffness"] == 0.0:
+        foot["foot_damping_ratio"] = 1.0  # both left at their message defaults: no foot
+    robot = RobotSpec(gravity=g, **values, **foot)
+    robot.check()  # names a foot field that is out of range
+    return robot
+
+
+# JumpState's float64 fields in message order; each is the Sample attribute of the same name.
+STATE_FIELDS = ("body_height", "body_velocity", "leg_height", "leg_velocity", "stroke",
+                "com_height", "com_velocity", "ground_force", "leg_force", "actuator_force")
+state_values = operator.attrgetter(*STATE_FIELDS)  # a Sample's STATE_FIELDS as a tuple
+
+
+NANOSECONDS = 1_000_000_000  # [ns/s]
+
+
+def split_stamp(seconds: float) -> tuple[int, int]:
+    """builtin_interfaces/Time fields (sec, nanosec) of a time in seconds, rounded to 1 ns."""
+    return divmod(round(seconds * NANOSECONDS), NANOSECONDS)
+
+
+def stamp(seconds: float) -> Time:
+    """The builtin Time of a time in seconds (the sim clock's), rounded to 1 ns."""
+    sec, nanosec = split_stamp(seconds)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+_row_values = operator.attrgetter("time", "phase", *STATE_FIELDS)
+
+
+def trajectory_row(sample: Sample) -> tuple:
+    """A sample as one row of a JumpTrajectory: time, phase, then STATE_FIELDS."""
+    return _row_values(sample)
+
+
+def trajectory_msg(rows: list[tuple], design_id: str, start: Time, end: Time,
+                   sample_period: float) -> JumpTrajectory:
+    """A run's JumpTrajectory from its trajectory_row()s, in time order; stamped at `end`."""
+    msg = JumpTrajectory(design_id=design_id, start=start, sample_period=sample_period)
+    msg.header.stamp = end
+    columns = list(zip(*rows)) if rows else [()] * (2 + len(STATE_FIELDS))
+    msg.time = array.array("d", columns[0])
+    msg.phase = array.array("B", columns[1])
+    for field, column in zip(STATE_FIELDS, columns[2:]):
+        setattr(msg, field, array.array("d", column))
+    return msg
+
+
+def state_msg(sample: Sample, design_id: str, stamp, msg: JumpState | None = None) -> JumpState:
+    """Fill (or create) a JumpState message from a sample; stamp is a builtin Time."""
+    msg = msg if msg is not None else JumpState()
+    msg.header.stamp = stamp
+    msg.design_id = design_id
+    msg.phase = int(sample.phase)
+    for field, value in zip(STATE_FIELDS, state_values(sample)):
+        setattr(msg, field, value)
+    return msg
+
+
+def state_to_dict(msg: JumpState) -> dict:
+    """A JumpState as a JSON-ready dict: time [s] on the sim clock, design_id, phase, and its
+    float fields (SI units)."""
+    out = {"time": msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9,
+           "design_id": msg.design_id, "phase": int(msg.phase)}
+    out.update({field: getattr(msg, field) for field in STATE_FIELDS})
+    return out
+
+
+def result_msg(outcome: JumpOutcome, design: DesignMsg) -> JumpResult:
+    """A JumpResult message from a run's outcome and the design it simulated."""
+    report = sim_report(outcome, float(design.stroke), float(design.buckling_load))
+    return result_msg_from_report(report, design, int(outcome.landing))
+
+
+def result_msg_from_report(report: dict, design: DesignMsg, landing_mode: int = 0) -> JumpResult:
+    """A JumpResult message from a run's JSON object (report.sim_report, or a sweep row's
+    "sim", which for a refused design has only status, message and counts)."""
+    s = report.get("settings", {})
+    settings = SimSettings(force_scale=s.get("force_scale", 0.0),
+                           timestep=s.get("timestep", 0.0),
+                           flight_timestep=s.get("flight_timestep", 0.0),
+                           landing_mode=landing_mode,
+                           contact_stiffness=s.get("contact_stiffness", 0.0),
+                           stop_stiffness=s.get("stop_stiffness", 0.0),
+                           contact_damping_ratio=s.get("contact_damping_ratio", 0.0),
+                           max_sim_time=s.get("max_sim_time", 0.0))
+    fields = {key: report[key] for key in MEASURED_KEYS if key in report}
+    if fields["status"] < 0:  # a sweep's row that never ran (its Dask task failed)
+        fields["status"] = JumpResult.STATUS_REJECTED  # and its message says why
+    return JumpResult(design_id=design.design_id, design=design, settings=settings, **fields)
+
+
+def verdict_msg(design_id: str, values: dict) -> JumpVerdict:
+    """A JumpVerdict message from verdict.judge's dict (or any subset of its keys)."""
+    verdict = JumpVerdict(design_id=design_id)
+    for key, value in values.items():
+        setattr(verdict, key, value)
+    return verdict
+
+
+def result_to_dict(result: JumpResult) -> dict:
+    """The measured part of a JumpResult as a JSON-ready dict, SI units (sim_report's keys)."""
+    out = {key: getattr(result, key) for key in MEASURED_KEYS}
+    s = result.settings
+    out["settings"] = settings_report(s.force_scale, s.timestep, s.flight_timestep,
+                                      s.landing_mode, s.contact_stiffness, s.stop_stiffness,
+                                      s.contact_damping_ratio, s.max_sim_time)
+    return out

@@ -1,0 +1,377 @@
+"""The sim node: builds the MuJoCo robot of a design, makes it jump, publishes what it measured."""
+
+from __future__ import annotations
+
+import collections
+import dataclasses
+import queue
+import threading
+import time
+from typing import Callable, Optional
+
+import mujoco
+import rclpy
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.logging import get_logger
+from rclpy.node import Node
+from rclpy.task import Future
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from visualization_msgs.msg import MarkerArray
+
+from jump_stack_pkg.wire import (ACTION_QOS, CLOCK_QOS, CLOCK_TOPIC, DESIGN_QOS, DESIGN_TOPIC,
+                                  JOINT_STATES_QOS, JOINT_STATES_TOPIC, MARKERS_QOS,
+                                  MARKERS_TOPIC, PHASE_QOS, PHASE_TOPIC, RESULT_QOS,
+                                  RESULT_TOPIC, ROBOT_DESCRIPTION_TOPIC, SIMULATE_ACTION,
+                                  STATE_QOS, STATE_TOPIC, SWEEP_ID_PREFIX, TRAJECTORY_QOS,
+                                  TRAJECTORY_TOPIC)
+from jump_stack_pkg import diagnostics
+from jump_stack_pkg.runtime import run_node
+from jump_msgs_defs.action import SimulateJump
+from jump_msgs_defs.msg import Design as DesignMsg
+from jump_msgs_defs.msg import JumpResult, JumpState, JumpTrajectory, SimSettings
+
+from jump_sim_pkg.ros import convert
+from jump_sim_pkg.core import export
+from jump_sim_pkg.core.jump import Landing, Sample, SimConfig, Status, run_jump
+from jump_sim_pkg.ros.live_streams import LIVE_BATCH, LiveStreams, RobotDescription, period_of
+from jump_sim_pkg.core.outcome import MIN_REAL_TIME_FACTOR
+from jump_sim_pkg.core.outcome import LANDING_NAMES, JumpOutcome
+
+# How long the action server keeps a finished goal's result for a client to fetch [s]. rclpy's
+# 900 s kept every goal of a sweep, and each goal cost the server more than the one before
+# (bench/bench_goals.py, 300 goals of 80 ms: 7 ms beyond the run at first, 14 ms for a new
+# client after them; kept 10 s, 9.9 ms; kept 5 s, 6.9 ms throughout). Clients ask for the
+# result as soon as the goal is accepted; every result is also kept on RESULT_TOPIC.
+RESULT_KEPT_FOR = 5.0  # [s]
+# Open goals (accepted, not yet answered) beyond which a new goal is refused (the client says
+# so), rather than queued without bound: at about 40 ms a run, some 20 s of work.
+MAX_QUEUED_RUNS = 500  # [goals]
+# A paced run's action feedback: a state at every phase change, and between them one at most
+# this often in wall time, enough for a live line (jumpctl jump) or a progress bar. An
+# unpaced run, over in tens of milliseconds, sends its phase changes only.
+FEEDBACK_PERIOD = 0.1  # [s] of wall time
+
+
+def _float_param(description: str, low: float, high: float) -> ParameterDescriptor:
+    """A float parameter's descriptor: its description and the range rclpy enforces."""
+    return ParameterDescriptor(description=description, floating_point_range=[
+        FloatingPointRange(from_value=low, to_value=high)])
+
+
+@dataclasses.dataclass
+class _Run:
+    """One queued MuJoCo run: a goal's (with its feedback, cancel check and result future)
+    or auto mode's (none of those)."""
+
+    design: DesignMsg
+    settings: SimSettings
+    feedback: Optional[Callable[[JumpState], None]] = None
+    should_stop: Optional[Callable[[], bool]] = None
+    done: Optional[Future] = None  # gets (JumpResult, JumpTrajectory)
+
+
+class SimNode(Node):
+    """Serves the SimulateJump action; optionally simulates every design it hears (auto mode).
+
+    MuJoCo runs happen one at a time on a worker thread of their own, in the order they came:
+    no callback ever waits for a run, so goals, cancel requests and parameters are served
+    while one is under way. A goal's execute callback is a coroutine that awaits its run.
+    """
+
+    def __init__(self) -> None:
+        super().__init__("sim_node")
+        self._declare_parameters()
+        self._joint_pub = self.create_publisher(JointState, JOINT_STATES_TOPIC, JOINT_STATES_QOS)
+        self._state_pub = self.create_publisher(JumpState, STATE_TOPIC, STATE_QOS)
+        self._phase_pub = self.create_publisher(JumpState, PHASE_TOPIC, PHASE_QOS)
+        self._clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, CLOCK_QOS)
+        self._markers_pub = self.create_publisher(MarkerArray, MARKERS_TOPIC, MARKERS_QOS)
+        self._description = RobotDescription(self,
+                                             self.get_parameter("robot_state_publisher").value)
+        self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RESULT_QOS)
+        self._trajectory_pub = self.create_publisher(JumpTrajectory, TRAJECTORY_TOPIC,
+                                                     TRAJECTORY_QOS)
+        self._sim_clock = 0.0  # [s] sim time of all finished runs, so /clock never goes back
+
+        self._runs: "queue.Queue[Optional[_Run]]" = queue.Queue()
+        self._goals_open = 0  # accepted goals whose _execute has not returned
+        self._ran = collections.Counter()  # runs by their Status name, and "failed" (a bug)
+        diagnostics.report_every_second(self, "simulation", self._status)
+        # wakes the executor when a run is over, so the goal awaiting it resumes
+        self._run_over = self.create_guard_condition(lambda: None)
+        self._worker = threading.Thread(target=self._work, name="mujoco_runs", daemon=True)
+        self._worker.start()
+        self._action = ActionServer(self, SimulateJump, SIMULATE_ACTION, self._execute,
+                                    goal_callback=self._on_goal,
+                                    cancel_callback=lambda _: CancelResponse.ACCEPT,
+                                    result_timeout=RESULT_KEPT_FOR, **ACTION_QOS)
+        self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, DESIGN_QOS)
+        topics = (STATE_TOPIC, PHASE_TOPIC, RESULT_TOPIC, TRAJECTORY_TOPIC, JOINT_STATES_TOPIC,
+                  CLOCK_TOPIC, MARKERS_TOPIC)
+        self.get_logger().info(f"serving {self.resolve_topic_name(SIMULATE_ACTION)}; publishing "
+                               + ", ".join(map(self.resolve_topic_name, topics))
+                               + f"; each run's URDF on {self._description.where()}")
+
+    def _declare_parameters(self) -> None:
+        """Declare the node's parameters and check their start-up values, so that a bad launch
+        file fails here rather than at the first run."""
+        self.declare_parameter("force_scale", 1.0, _float_param(
+            "the actuator delivers force_scale * F [-]", 1e-6, 1e3))
+        self.declare_parameter("timestep", 0.0, _float_param(
+            "MuJoCo timestep (Euler) on the ground and at impacts [s]; 0 = chosen from the "
+            "robot's time scales", 0.0, 1.0))
+        self.declare_parameter("flight_timestep", 0.0, _float_param(
+            "MuJoCo timestep (RK4) in free flight [s]; 0 = sqrt(l/g)/100, at most the sample "
+            "period", 0.0, 1.0))
+        self.declare_parameter("landing_mode", "brake", ParameterDescriptor(
+            description="landing model: brake (stroke as shock absorber, braked at up to F), "
+                        "locked (stroke locked, the whole robot strikes), none (stop at the apex)"))
+        self.declare_parameter("sample_rate", 1000.0, _float_param(
+            f"state samples a run takes in sim time [Hz], every one of them in its message on "
+            f"{TRAJECTORY_TOPIC}; 0 = none (no trajectory, no live streams)", 0.0, 1e6))
+        self.declare_parameter("publish_rate", 100.0, _float_param(
+            f"live {STATE_TOPIC} and {JOINT_STATES_TOPIC} rate in sim time [Hz], at most "
+            f"sample_rate; 0 = none (phase events only)", 0.0, 1e6))
+        self.declare_parameter("clock_rate", 100.0, _float_param(
+            f"{CLOCK_TOPIC} rate in sim time [Hz], at most sample_rate; 0 = with every state "
+            f"sample", 0.0, 1e6))
+        self.declare_parameter("joint_state_rate", 0.0, _float_param(
+            f"{JOINT_STATES_TOPIC} (and {MARKERS_TOPIC}) rate in sim time [Hz], at most "
+            f"sample_rate; 0 = publish_rate", 0.0, 1e6))
+        self.declare_parameter("real_time_factor", 0.0, _float_param(
+            f"0 = as fast as possible, 1 = wall-clock real time, at least "
+            f"{MIN_REAL_TIME_FACTOR:g} [-]", 0.0, 1e3))
+        self.declare_parameter("damping_ratio", 1.0, _float_param(
+            "damping ratio of the end stops, and of the ground contact without a foot (a foot's "
+            "is the design's zeta_foot) [-]; 1 = critical", 1e-3, 100.0))
+        self.declare_parameter("max_sim_time", 0.0, _float_param(
+            "sim time limit of one run [s]; 0 = from the robot's time scales", 0.0, 1e5))
+        self.declare_parameter("robot_state_publisher", "", ParameterDescriptor(
+            description=f"a robot_state_publisher node, by its name in this node's namespace, "
+                        f"that owns {ROBOT_DESCRIPTION_TOPIC}: each run's URDF is set as its "
+                        f"robot_description parameter and this node publishes none; empty: this "
+                        f"node publishes {ROBOT_DESCRIPTION_TOPIC} itself", read_only=True))
+        self.declare_parameter("auto_simulate", False, ParameterDescriptor(
+            description=f"simulate every design published on {DESIGN_TOPIC} (but a sweep's "
+                        "rows, which the sweep node has jumped)"))
+        # The values given at start-up are checked as later changes are (rclpy checks only
+        # the declared ranges of those).
+        checked = self._check_parameters([self.get_parameter(name) for name in
+                                          ("landing_mode", "real_time_factor")])
+        if not checked.successful:
+            raise ValueError(checked.reason)
+        self.add_on_set_parameters_callback(self._check_parameters)
+
+    def _status(self) -> tuple[int, str, dict]:
+        """Its status every second: the runs since it started, by outcome, those queued, and
+        the sim clock."""
+        ran = dict(self._ran)  # one copy: the worker thread counts on meanwhile
+        trouble = self._description.trouble
+        values = {"runs": sum(ran.values()), **ran, "queued": self._runs.qsize(),
+                  "sim_clock": f"{self._sim_clock:.6f}",
+                  "robot_description": trouble or self._description.destination}
+        # a bug (the log says which), or the robot not where RViz looks for it
+        level = diagnostics.WARN if ran.get("failed") or trouble else diagnostics.OK
+        outcomes = ", ".join(f"{n} {name}" for name, n in sorted(ran.items()))
+        return level, (f"{values['runs']} runs ({outcomes or 'none yet'}), {values['queued']} "
+                       f"queued, sim clock {self._sim_clock:.3f} s"
+                       + (f"; robot_description: {trouble}" if trouble else "")), values
+
+    def _check_parameters(self, params) -> SetParametersResult:
+        for param in params:
+            if (param.name == "real_time_factor"
+                    and 0.0 < param.value < MIN_REAL_TIME_FACTOR):
+                return SetParametersResult(successful=False, reason=(
+                    f"real_time_factor: 0 or at least {MIN_REAL_TIME_FACTOR:g}, "
+                    f"got {param.value!r}"))
+            if param.name == "landing_mode" and param.value not in LANDING_NAMES:
+                return SetParametersResult(successful=False, reason=(
+                    f"landing_mode: must be one of {sorted(LANDING_NAMES)}, "
+                    f"got {param.value!r}"))
+        return SetParametersResult(successful=True)
+
+    def shutdown(self) -> None:
+        """Stop the worker (a run under way sees the context shut down and cancels)."""
+        self._runs.put(None)
+        self._worker.join(timeout=5.0)
+
+    # --- configuration ------------------------------------------------------------------------
+
+    def config_for(self, settings: SimSettings) -> SimConfig:
+        """The run's configuration: goal settings where given (non-zero), else parameters."""
+        def pick(goal_value: float, name: str) -> float:
+            return float(goal_value) if goal_value != 0.0 else self.get_parameter(name).value
+
+        if settings.landing_mode == SimSettings.LANDING_DEFAULT:
+            landing = LANDING_NAMES[self.get_parameter("landing_mode").value]
+        elif settings.landing_mode in {int(mode) for mode in Landing}:
+            landing = Landing(settings.landing_mode)
+        else:
+            raise ValueError(f"settings.landing_mode: unknown value {settings.landing_mode}")
+        rate = self.get_parameter("sample_rate").value
+        return SimConfig(force_scale=pick(settings.force_scale, "force_scale"),
+                         timestep=pick(settings.timestep, "timestep"),
+                         flight_timestep=pick(settings.flight_timestep, "flight_timestep"),
+                         landing=landing,
+                         max_sim_time=pick(settings.max_sim_time, "max_sim_time"),
+                         sample_period=period_of(rate),
+                         real_time_factor=self.get_parameter("real_time_factor").value,
+                         damping_ratio=self.get_parameter("damping_ratio").value)
+
+    # --- running ----------------------------------------------------------------------------
+
+    def simulate(self, design: DesignMsg, settings: SimSettings,
+                 feedback: Optional[Callable[[JumpState], None]] = None,
+                 should_stop: Optional[Callable[[], bool]] = None,
+                 ) -> tuple[JumpResult, JumpTrajectory]:
+        """Run one jump and publish its trajectory and result; every fault becomes a result
+        with a status (and a trajectory of the samples taken, none if it never ran).
+
+        Runs on the worker thread (or, in a script of yours, any one thread at a time)."""
+        try:
+            robot = convert.robot_from_design(design)
+            config = self.config_for(settings)
+            config.check()
+        except ValueError as error:
+            return self._refuse(design, error)
+        offset = self._sim_clock
+        design_id = design.design_id
+        streams = LiveStreams(self, robot, design_id, offset,
+                              LIVE_BATCH if config.real_time_factor == 0.0 else 1)
+        rows: list[tuple] = []  # every sample, for the run's JumpTrajectory
+        self._description.send(export.urdf(robot))
+
+        live_feedback = feedback is not None and config.real_time_factor > 0.0
+        next_feedback = time.monotonic() + FEEDBACK_PERIOD  # [s] wall time
+
+        def on_sample(sample: Sample) -> None:
+            nonlocal next_feedback
+            rows.append(convert.trajectory_row(sample))
+            streams.publish(sample)
+            if live_feedback and time.monotonic() >= next_feedback:
+                next_feedback = time.monotonic() + FEEDBACK_PERIOD
+                feedback(convert.state_msg(sample, design_id,
+                                           convert.stamp(offset + sample.time)))
+
+        def on_phase(sample: Sample) -> None:
+            streams.flush()  # the samples before a phase event go out before it
+            state = convert.state_msg(sample, design_id, convert.stamp(offset + sample.time))
+            self._phase_pub.publish(state)
+            if feedback is not None:
+                feedback(state)
+
+        def stop() -> bool:
+            return (should_stop is not None and should_stop()) or not rclpy.ok(
+                context=self.context)
+
+        outcome = run_jump(robot, config, on_sample, on_phase, stop)
+        self._sim_clock = offset + outcome.sim_time
+        streams.end(self._sim_clock)
+        return self._publish_outcome(design, outcome, rows, offset, config.sample_period)
+
+    def _refuse(self, design: DesignMsg, error: ValueError
+                ) -> tuple[JumpResult, JumpTrajectory]:
+        """Publish the REJECTED result of a design or settings refused before any run, with an
+        empty trajectory, so that a client learns why at once."""
+        result = JumpResult(design_id=design.design_id, status=Status.REJECTED,
+                            message=str(error), design=design)
+        now = convert.stamp(self._sim_clock)  # nothing ran: the sim clock now
+        result.header.stamp = now
+        self._result_pub.publish(result)
+        self.get_logger().warning(f"design {design.design_id}: refused: {error}")
+        return result, convert.trajectory_msg([], design.design_id, now, now, 0.0)
+
+    def _publish_outcome(self, design: DesignMsg, outcome: JumpOutcome, rows: list[tuple],
+                         offset: float, sample_period: float
+                         ) -> tuple[JumpResult, JumpTrajectory]:
+        """Publish a finished run's trajectory and result, stamped at its end on the sim
+        clock, and log the outcome."""
+        end = convert.stamp(self._sim_clock)  # the run's end, on the sim clock
+        trajectory = convert.trajectory_msg(rows, design.design_id, convert.stamp(offset), end,
+                                            sample_period)
+        self._trajectory_pub.publish(trajectory)  # before the result that a client awaits
+        result = convert.result_msg(outcome, design)
+        result.header.stamp = end  # as the run's streams: at the end of what it reports
+        self._result_pub.publish(result)
+        self.get_logger().info(
+            f"design {design.design_id}: {outcome.status.name} h_max = {outcome.h_max:.6g} m "
+            f"(predicted {design.predicted_h_max:.6g} m), {outcome.steps} steps of "
+            f"{outcome.timestep:.3g} s in {outcome.wall_time:.3f} s wall; {outcome.message}")
+        return result, trajectory
+
+    def _on_goal(self, _goal) -> GoalResponse:
+        # counted from acceptance to the end of _execute (both on the one executor thread), so
+        # that a burst accepted before its runs are queued counts too
+        if self._goals_open >= MAX_QUEUED_RUNS:
+            self.get_logger().warning(f"goal refused: {MAX_QUEUED_RUNS} goals already open")
+            return GoalResponse.REJECT
+        self._goals_open += 1
+        return GoalResponse.ACCEPT
+
+    async def _execute(self, goal_handle) -> SimulateJump.Result:
+        def feedback(state: JumpState) -> None:
+            goal_handle.publish_feedback(SimulateJump.Feedback(state=state))
+
+        done = Future()
+        self._runs.put(_Run(goal_handle.request.design, goal_handle.request.settings, feedback,
+                            lambda: goal_handle.is_cancel_requested, done))
+        try:
+            result, trajectory = await done
+        finally:
+            self._goals_open -= 1
+        if result.status == Status.CANCELLED and goal_handle.is_cancel_requested:
+            goal_handle.canceled()
+        elif result.status == Status.OK:
+            goal_handle.succeed()
+        else:
+            goal_handle.abort()
+        answer = SimulateJump.Result(success=result.status == Status.OK,
+                                     message=result.message, result=result)
+        if goal_handle.request.include_trajectory:
+            answer.trajectory = trajectory
+        return answer
+
+    def _on_design(self, design: DesignMsg) -> None:
+        if design.design_id.startswith(SWEEP_ID_PREFIX):
+            return  # a sweep's row: jumped by the sweep, its result follows on RESULT_TOPIC
+        if self.get_parameter("auto_simulate").value:
+            self._runs.put(_Run(design, SimSettings()))
+
+    def _work(self) -> None:
+        """The worker thread: every queued run, in turn, until shutdown."""
+        while True:
+            run = self._runs.get()
+            if run is None or not rclpy.ok(context=self.context):
+                return
+            error = None
+            try:
+                result = self.simulate(run.design, run.settings, run.feedback,
+                                       run.should_stop)
+            except Exception as bug:  # not a fault of the run (those are results): goal aborts
+                self.get_logger().error(f"design {run.design.design_id}: run failed: {bug!r}")
+                error = bug
+            self._ran["failed" if error else Status(result[0].status).name] += 1
+            if run.done is not None:
+                if error is None:
+                    run.done.set_result(result)
+                else:
+                    run.done.set_exception(error)
+                self._run_over.trigger()
+
+
+def main(args=None) -> None:
+    # MuJoCo's own warnings (a diverging run's "Nan, Inf or huge value in QACC") go to the
+    # node's log; its default handler wrote them to MUJOCO_LOG.TXT in the working directory.
+    # The handler is process-wide, so it is set here, in the node's own process, not by every
+    # SimNode built. The run itself reads the warning counts and ends DIVERGED either way.
+    logger = get_logger("sim_node")
+    mujoco.set_mju_user_warning(lambda text: logger.warning(f"MuJoCo: {text.strip()}"))
+    run_node(SimNode, args, make_executor=SingleThreadedExecutor,
+             on_exit=lambda node: node.shutdown())
+
+
+if __name__ == "__main__":
+    main()
