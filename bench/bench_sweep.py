@@ -8,7 +8,12 @@ Designs drawn log-uniformly over l 1e-2..2 m, J^ 0.05..3, m^ 0.2..20 (seeded). P
    the clock starts, so only the work and its scheduling are timed);
 3. N designs with the default sweep (local cluster started on demand, one worker per core), with
    no landing and with the braked landing, cluster start included;
-4. MuJoCo steps per design by phase (the phase a step was taken in) and microseconds per step.
+4. MuJoCo steps per design by phase (the phase a step was taken in) and microseconds per step;
+5. a local cluster's start: the cluster up, and its workers' imports up to their first design;
+6. where the default runs 10, 40, 200 and 1000 designs, its wall time against --workers 1 and
+   --workers 2 run the same way, each from cold (a cluster's start included): the median of 3
+   interleaved runs (1000: one).
+`--where` runs 5 and 6 alone.
 """
 
 from __future__ import annotations
@@ -85,7 +90,8 @@ def at_scale(points, label: str, config) -> list:
     for row in rows:
         name = Status(row["sim"]["status"]).name if row["sim"]["status"] >= 0 else "ERROR"
         statuses[name] = statuses.get(name, 0) + 1
-    print(f"3. {len(points)} designs, {label}, default sweep (local cluster started on demand): "
+    print(f"3. {len(points)} designs, {label}, default sweep (where it chose, cluster start "
+          f"included): "
           f"{seconds:.1f} s wall; statuses {statuses}")
     return rows
 
@@ -108,11 +114,63 @@ def steps_by_phase(points, config, label: str) -> None:
           f"their steps)")
 
 
+def cluster_start() -> None:
+    import subprocess
+    import sys
+    from distributed import Client, LocalCluster
+    start = time.perf_counter()
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        up = time.perf_counter() - start
+        client.run(lambda: __import__("jump_sim_pkg.core.sweep"))  # what a batch task needs
+        ready = time.perf_counter() - start
+    probe = [sys.executable, "-c", "import time; t = time.perf_counter(); "
+             "import jump_sim_pkg.core.sweep; print(time.perf_counter() - t)"]
+    imports = float(subprocess.run(probe, capture_output=True, text=True, check=True).stdout)
+    print(f"5. local cluster of 2 workers: up in {up:.2f} s, its workers ready for a first "
+          f"design (jump_sim_pkg.core.sweep imported) at {ready:.2f} s; that import alone in a "
+          f"fresh process {imports:.2f} s (sweep.LOCAL_CLUSTER_START = "
+          f"{sweep.LOCAL_CLUSTER_START:g} s)")
+
+
+def _until_workers_gone(timeout: float = 30.0) -> None:
+    """Until the last cluster's worker processes have exited: one still closing takes a core
+    from the next run in this process (the in-process run right after a cluster's ran 1.1-1.15
+    times as long as the same run after another in-process one)."""
+    import multiprocessing
+    deadline = time.monotonic() + timeout
+    while multiprocessing.active_children() and time.monotonic() < deadline:
+        time.sleep(0.05)
+
+
+def where(points, config) -> None:
+    timed_sweep(points[:3], config, workers=1)  # the process's first model builds, for no one
+    for count in (10, 40, 200, 1000):
+        repeats = 3 if count < 1000 else 1
+        times = {"default": [], "1": [], "2": []}
+        chosen = []
+        for _ in range(repeats):  # interleaved, so that a noisy spell hits all three
+            times["default"].append(timed_sweep(points[:count], config,
+                                                on_choice=chosen.append)[0])
+            times["1"].append(timed_sweep(points[:count], config, workers=1)[0])
+            times["2"].append(timed_sweep(points[:count], config, workers=2)[0])
+            _until_workers_gone()
+        default, alone, pair = (statistics.median(times[k]) for k in ("default", "1", "2"))
+        print(f"6. {count} designs, median of {repeats}: default {default:.2f} s, --workers 1 "
+              f"{alone:.2f} s, --workers 2 {pair:.2f} s: default / faster "
+              f"{default / min(alone, pair):.2f}; it ran {chosen[-1]}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--designs", type=int, default=1000)
+    parser.add_argument("--where", action="store_true", help="sections 5 and 6 alone")
     args = parser.parse_args()
-    points = random_points(args.designs)
+    points = random_points(max(args.designs, 1000 if args.where else 0))
+    if args.where:
+        cluster_start()
+        where(points, NO_LANDING)
+        return
     overhead(points[:80], NO_LANDING, repeats=3)
     scaling(points[:200], NO_LANDING)
     at_scale(points, "no landing", NO_LANDING)

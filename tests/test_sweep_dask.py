@@ -104,3 +104,20 @@ def test_cancelling_a_cluster_sweep_returns_the_rows_done(cluster):
     kept = [row for row in rows if row is not None]
     assert 3 <= len(kept) < len(points)
     assert {row["index"] for row in kept} == {row["index"] for row in done}
+
+
+@pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2,
+                    reason="one core: the default never chooses a cluster")
+def test_a_default_sweep_that_chooses_a_local_cluster_gives_the_rows_of_one_process(
+        monkeypatch):
+    # A cluster that started in no time would be sooner for any sweep: the default goes there
+    # after its probe rows, and the rows are those of a sweep in one process.
+    monkeypatch.setattr(sweep, "LOCAL_CLUSTER_START", 0.0)
+    points = sweep.Grid(leg_length=[0.01, 0.02, 0.03, 0.04], jump_rate=[0.92],
+                        mass_rate=[1.9, 4.0]).points()
+    said, done = [], []
+    rows = sweep.run_sweep(points, FAST, on_row=done.append, on_choice=said.append)
+    assert len(said) == 1 and said[0].startswith("on a local cluster of"), said
+    assert sorted(row["index"] for row in done) == list(range(len(points)))
+    alone = sweep.run_sweep(points, FAST, workers=1)
+    assert [without_wall_time(r) for r in rows] == [without_wall_time(r) for r in alone]

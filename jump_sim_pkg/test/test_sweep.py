@@ -145,3 +145,28 @@ def test_batches_keep_scheduling_small_and_rows_flowing():
     assert sweep.batch_size(1000, 2) == sweep.MAX_BATCH
     assert sweep.batch_size(20, 2) == 2
     assert sweep.batch_size(1, 8) == 1
+
+
+@pytest.mark.parametrize("rows_left, seconds_per_row, cores, expected", [
+    (10, 0.05, 2, 1),  # 0.5 s here against a cluster's start: here
+    (100, 0.05, 2, 1),  # 5 s here, 2.5 + 3.5 s there: here, by a little
+    (1000, 0.05, 2, 2),  # 50 s here, 2.5 + 34.7 s there: the cluster
+    (100000, 0.05, 1, 1),  # one core: a cluster of one is never sooner
+    (1000, 0.05, 8, 8),
+])
+def test_the_default_runs_where_its_estimate_is_soonest(rows_left, seconds_per_row, cores,
+                                                        expected):
+    workers, why = sweep.choose_where(rows_left, seconds_per_row, cores)
+    assert workers == expected
+    here = rows_left * seconds_per_row
+    assert f"{here:.1f} s" in why and (("in this process" in why) == (expected == 1))
+
+
+def test_a_small_default_sweep_runs_here_and_says_so_with_the_same_rows():
+    points = sweep.Grid(leg_length=[0.01, 0.02], jump_rate=[0.92], mass_rate=[1.9, 4.0]
+                        ).points()
+    said = []
+    default = sweep.run_sweep(points, FAST, on_choice=said.append)
+    alone = sweep.run_sweep(points, FAST, workers=1)
+    assert len(said) == 1 and said[0].startswith("in this process: the 1 designs left")
+    assert [without_wall_time(r) for r in default] == [without_wall_time(r) for r in alone]

@@ -135,21 +135,32 @@ def cmd_sweep(args) -> int:
                                                 set=args.set))
     grid, settings, points = _sweep_plan(args, request)
     workers = args.workers
-    if workers is None and scheduler is None and len(points) <= sweep.IN_PROCESS_ROWS:
-        workers = 1  # a cluster costs more to start than a handful of jumps take
     start = time.perf_counter()
+    chosen: list[str] = []  # where the default ran it, and why
     if args.record:
         rows = _recorded_grid(args, grid, points, request, settings, workers, scheduler)
+        where = "through the stack's sweep node"
     else:
         with progress(len(points), "sweep") as bar:
             rows = _on_cluster(lambda: sweep.run_sweep(points, settings, workers=workers,
                                                        scheduler=scheduler,
-                                                       on_row=lambda row: bar.update(1)),
+                                                       on_row=lambda row: bar.update(1),
+                                                       on_choice=chosen.append),
                                scheduler)
+        where = chosen[0] if chosen else _where_told(workers, scheduler)
     wall = time.perf_counter() - start
     _write_sweep_rows(rows, args)
-    print(summary_line(sweep.summary(rows, wall), args.out), file=sys.stderr)
+    print(summary_line(sweep.summary(rows, wall), args.out, where), file=sys.stderr)
     return EXIT_OK if all(row["verdict"]["passed"] for row in rows) else EXIT_FAILED
+
+
+def _where_told(workers: Optional[int], scheduler: Optional[str]) -> str:
+    """Where a sweep ran that was told where (--scheduler, --workers)."""
+    if scheduler is not None:
+        return f"on the Dask scheduler {scheduler}"
+    if workers == 1:
+        return "in this process (--workers 1)"
+    return f"on a local cluster of {workers} workers (--workers)"
 
 
 def _sweep_plan(args, request):

@@ -112,8 +112,11 @@ def _add_sweep_parser(sub) -> None:
         description="Each of --jump-rate, --force-mass-rate, --leg-length, --mass-rate and "
                     "--force-scale takes a number, a comma list (0.4,2) or a range "
                     "START:STOP:COUNT[:lin|:log] (lin by default); the grid is their product. "
-                    "Runs on a local Dask cluster (one worker per core), on --scheduler ADDR "
-                    "(or $DASK_SCHEDULER_ADDRESS), or in this process with --workers 1. "
+                    "By default it times its first designs in this process and goes on "
+                    "here, or on a local Dask cluster of one worker per core where that "
+                    "finishes sooner, its start included (the summary line says which and "
+                    "why); --workers N asks for N local workers (1: this process), "
+                    "--scheduler ADDR (or $DASK_SCHEDULER_ADDRESS) for a cluster already up. "
                     "Exit 0 when every row passed, 1 when any failed, 2 when refused.")
     p.add_argument("--jump-rate", metavar="V", help="J^ values [-]")
     p.add_argument("--force-mass-rate", metavar="V", help="instead of --jump-rate: F^ values [-]")
@@ -127,7 +130,10 @@ def _add_sweep_parser(sub) -> None:
     p.add_argument("--sizing", choices=SIZINGS, default="paper",
                    help="every row's leg: paper, eq. (13) (default), or strict")
     p.add_argument("--workers", type=int, default=None,
-                   help="local Dask workers (default: one per core); 1 = in this process")
+                   help="local Dask workers; 1 = in this process (default: chosen, in this "
+                        "process or on a local cluster of one worker per core, whichever its "
+                        "first designs' pace says finishes sooner; the summary line says "
+                        "which and why)")
     p.add_argument("--scheduler", metavar="ADDR", default=None,
                    help="an existing Dask scheduler, e.g. tcp://host:8786")
     p.add_argument("--out", metavar="FILE.csv",

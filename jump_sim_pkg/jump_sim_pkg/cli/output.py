@@ -136,11 +136,14 @@ def _percent(fraction: float) -> str:
     return f"{100 * fraction:.4f} %" if math.isfinite(fraction) else "none (no jump measured)"
 
 
-def summary_line(summary: dict, out: Optional[str]) -> str:
+def summary_line(summary: dict, out: Optional[str], where: str = "") -> str:
+    """A sweep's one closing line: its counts, worst figures, wall time, where it ran and
+    where its table went."""
     margin = summary["worst_landing_margin"]
     landing = (f"worst landing margin {margin:.4g}" if math.isfinite(margin)
                else "no landing loads")
     return (f"sweep: {summary['rows']} rows, {summary['passed']} passed, {summary['failed']} "
             f"failed; worst |h_max error| {_percent(summary['worst_abs_h_max_rel_error'])}, "
             f"{landing}; "
-            f"{summary['wall_time']:.2f} s" + (f"; table in {out}" if out else ""))
+            f"{summary['wall_time']:.2f} s" + (f" {where}" if where else "")
+            + (f"; table in {out}" if out else ""))

@@ -40,9 +40,16 @@ MAX_BATCH = 32  # [designs]
 # Most local workers a sweep starts: each is a process of its own (a cluster of your own,
 # --scheduler, for more).
 MAX_WORKERS = 64  # [-]
-# Sweeps of at most this many rows run in the caller's process unless told otherwise: starting
-# a local cluster (about 1.5 s here) costs more than they take.
-IN_PROCESS_ROWS = 4  # [-]
+# How the default (no workers, no scheduler) chooses: it runs the first PROBE_ROWS rows in
+# this process, timing them, and goes on here unless a local cluster, started now, would
+# finish the rest sooner: LOCAL_CLUSTER_START (the cluster up and its workers' imports to their
+# first design; bench_sweep measures it) plus the rest at CLUSTER_SPEEDUP times this
+# process's pace, against the rest here. bench_sweep --where on a 2-core machine: the cluster
+# of 2 up and its workers' imports done in 2.4 s, and 2 workers 1.44-1.5 times as fast as
+# this process alone.
+PROBE_ROWS = 3  # [-]
+LOCAL_CLUSTER_START = 2.5  # [s]
+CLUSTER_SPEEDUP_PER_WORKER = 0.72  # [-] of a worker, against this process alone
 # A sweep's default simulation: no state samples (nobody reads them), the sim node's landing.
 DEFAULT_CONFIG = SimConfig(sample_period=0.0)
 FORCE_SCALE_RANGE = (1e-6, 1e3)  # [-], as the sim node's parameter
@@ -211,30 +218,70 @@ OnRow = Callable[[dict], None]
 def run_sweep(points: Sequence[DesignPoint], settings: SweepSettings = SweepSettings(), *,
               workers: Optional[int] = None, scheduler: Optional[str] = None,
               on_row: Optional[OnRow] = None,
-              should_stop: Optional[Callable[[], bool]] = None) -> list[Optional[dict]]:
+              should_stop: Optional[Callable[[], bool]] = None,
+              on_choice: Optional[Callable[[str], None]] = None) -> list[Optional[dict]]:
     """Every point's row, in input order.
 
-    workers=1 without a scheduler runs here, one after the other. Otherwise on Dask: the
-    scheduler at `scheduler` (an address, e.g. tcp://host:8786), else a local cluster of
-    `workers` processes (default: one per core) started for this sweep. on_row gets each row
-    as it completes (in completion order). should_stop is asked between rows: once it answers
-    True, nothing more is started, pending work is cancelled and the rows not done are None.
+    workers=1 without a scheduler runs here, one after the other; a scheduler (an address,
+    e.g. tcp://host:8786: a cluster already warm) or workers > 1 (a local cluster of that many
+    processes started for this sweep) run it on Dask. With neither, the sweep chooses
+    (choose_where): here, or on a local cluster of one worker per core where that is sooner;
+    on_choice, if given, gets one line saying which and why. Rows are the same wherever they
+    ran. on_row gets each row as it completes (in completion order). should_stop is asked
+    between rows: once it answers True, nothing more is started, pending work is cancelled
+    and the rows not done are None.
     """
     settings.check()
     rows: list[Optional[dict]] = [None] * len(points)
     if not points:
         return rows
+    done = 0
+    if scheduler is None and workers is None:
+        started = time.perf_counter()
+        done = _run_here(points, settings, rows, on_row, should_stop,
+                         min(PROBE_ROWS, len(points)))
+        workers, why = choose_where(len(points) - done,
+                                    (time.perf_counter() - started) / max(done, 1),
+                                    len(os.sched_getaffinity(0)) or 1)
+        if on_choice is not None:
+            on_choice(why)
+        if done < min(PROBE_ROWS, len(points)):  # stopped
+            return rows
     if scheduler is None and workers == 1:
-        for index, point in enumerate(points):
-            if should_stop is not None and should_stop():
-                break
-            rows[index] = run_point(point, settings, index)
-            if on_row is not None:
-                on_row(rows[index])
+        _run_here(points, settings, rows, on_row, should_stop, len(points), done)
         return rows
     with _dask_client(workers, scheduler) as client:
-        _run_on_dask(client, points, settings, rows, on_row, should_stop)
+        _run_on_dask(client, points, settings, rows, on_row, should_stop, done)
     return rows
+
+
+def choose_where(rows_left: int, seconds_per_row: float, cores: int) -> tuple[int, str]:
+    """Where the default runs the rows left: (1, why) in this process, or (cores, why) on a
+    local cluster started for them, whichever the estimate finishes sooner."""
+    here = rows_left * seconds_per_row
+    speedup = max(1.0, CLUSTER_SPEEDUP_PER_WORKER * cores)
+    cluster = LOCAL_CLUSTER_START + here / speedup
+    pace = f"{1e3 * seconds_per_row:.0f} ms a design"
+    if cores < 2 or here <= cluster:
+        return 1, (f"in this process: the {rows_left} designs left take about {here:.1f} s "
+                   f"here ({pace}), a local cluster about {cluster:.1f} s with its start")
+    return cores, (f"on a local cluster of {cores} workers: the {rows_left} designs left take "
+                   f"about {cluster:.1f} s there with its {LOCAL_CLUSTER_START:g} s start, "
+                   f"{here:.1f} s here ({pace})")
+
+
+def _run_here(points: Sequence[DesignPoint], settings: SweepSettings,
+              rows: list[Optional[dict]], on_row: Optional[OnRow],
+              should_stop: Optional[Callable[[], bool]], end: int, start: int = 0) -> int:
+    """Rows start..end-1 in this process, one after the other; the index after the last done
+    (less than end where should_stop stopped it)."""
+    for index in range(start, end):
+        if should_stop is not None and should_stop():
+            return index
+        rows[index] = run_point(points[index], settings, index)
+        if on_row is not None:
+            on_row(rows[index])
+    return end
 
 
 @contextlib.contextmanager
@@ -257,15 +304,16 @@ def _dask_client(workers: Optional[int], scheduler: Optional[str]):
 
 def _run_on_dask(client, points: Sequence[DesignPoint], settings: SweepSettings,
                  rows: list[Optional[dict]], on_row: Optional[OnRow],
-                 should_stop: Optional[Callable[[], bool]]) -> None:
+                 should_stop: Optional[Callable[[], bool]], done: int = 0) -> None:
+    """Rows done.. of the sweep on the client's cluster, in batches."""
     from distributed import as_completed
     workers = max(1, len(client.scheduler_info(n_workers=-1).get("workers", {})))
-    size = batch_size(len(points), workers)
+    size = batch_size(len(points) - done, workers)
     settings_future = client.scatter(settings, broadcast=True)
+    starts = range(done, len(points), size)
     futures = [client.submit(run_batch, list(points[start:start + size]), start,
-                             settings_future, pure=False)
-               for start in range(0, len(points), size)]
-    first = {future.key: start for future, start in zip(futures, range(0, len(points), size))}
+                             settings_future, pure=False) for start in starts]
+    first = {future.key: start for future, start in zip(futures, starts)}
     completed = as_completed(futures)
     try:
         for future in completed:

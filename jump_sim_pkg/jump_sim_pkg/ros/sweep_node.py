@@ -105,10 +105,7 @@ class SweepNode(Node):
             max_sim_time=s.max_sim_time,
             landing=(Landing(s.landing_mode) if s.landing_mode != SimSettings.LANDING_DEFAULT
                      else sweep.DEFAULT_CONFIG.landing))
-        try:
-            sizing = model.sizing_name(goal.sizing)
-        except Refused as error:
-            raise Refused(error.field, error.reason) from None
+        sizing = model.sizing_name(goal.sizing)
         settings = sweep.SweepSettings(
             constants=constants_from_msg(goal.constants, model.Constants()), config=config,
             id_prefix=id_prefix, sizing=sizing)
@@ -118,8 +115,6 @@ class SweepNode(Node):
             raise Refused("workers", f"{workers}; at most {sweep.MAX_WORKERS} local "
                                   "workers (for more, a cluster of your own: scheduler)")
         scheduler = goal.scheduler or self.get_parameter("scheduler").value or None
-        if workers is None and scheduler is None and len(points) <= sweep.IN_PROCESS_ROWS:
-            workers = 1
         return points, settings, workers, scheduler
 
     async def _execute(self, goal_handle) -> SimulateSweep.Result:
@@ -176,12 +171,13 @@ class SweepNode(Node):
                 feedback.last_verdict = verdict_msg(design.design_id, row["verdict"])
                 goal_handle.publish_feedback(feedback)
 
-        where = scheduler or (f"{workers} local workers" if workers else "a local cluster")
+        where = scheduler or (f"{workers} local workers" if workers else "where it is soonest")
         self.get_logger().info(f"sweep of {len(points)} designs on {where}")
         self._current = feedback
         try:
             rows = sweep.run_sweep(points, settings, workers=workers, scheduler=scheduler,
                                    on_row=on_row,
+                                   on_choice=lambda why: self.get_logger().info(f"sweep {why}"),
                                    should_stop=lambda: (goal_handle.is_cancel_requested
                                                         or not rclpy.ok(context=self.context)))
         except (OSError, TimeoutError, ValueError) as error:  # a scheduler it cannot reach
