@@ -6,8 +6,8 @@ Designs drawn log-uniformly over l 1e-2..2 m, J^ 0.05..3, m^ 0.2..20 (seeded). P
    designs (designed beforehand): the sweep adds the design, the verdict and the row;
 2. designs per second on a local Dask cluster of 2 workers against 1 (clusters started before
    the clock starts, so only the work and its scheduling are timed);
-3. N designs with the default sweep (local cluster started on demand, one worker per core), with
-   no landing and with the braked landing, cluster start included;
+3. N designs with the default sweep (where it chooses, a cluster's start included), with
+   no landing and with the braked landing;
 4. MuJoCo steps per design by phase (the phase a step was taken in) and microseconds per step;
 5. a local cluster's start: the cluster up, and its workers' imports up to their first design;
 6. where the default runs 10, 40, 200 and 1000 designs, its wall time against --workers 1 and

@@ -26,8 +26,8 @@ def wait_until(ready, timeout: float = DEADLINE) -> bool:
 
 
 def wait_matched(*subscriptions, timeout: float = DEADLINE) -> None:
-    """Every subscription matched with a publisher of its topic (the event that the old
-    'let the subscriptions match' sleeps only hoped for)."""
+    """Every subscription matched with a publisher of its topic: what a test waits for before
+    the work whose messages it reads."""
     assert wait_until(lambda: all(s.get_publisher_count() > 0 for s in subscriptions),
                       timeout), [s.topic_name for s in subscriptions
                                  if s.get_publisher_count() == 0]

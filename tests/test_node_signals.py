@@ -42,3 +42,37 @@ def test_a_node_signalled_during_start_up_exits_quietly(delay_ms, node, signum):
     assert code == 0, f"exit {code}\n{text}"
     for bad in ("Traceback", "Exception ignored", "KeyboardInterrupt", "RCLError"):
         assert bad not in text, text
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM],
+                         ids=lambda s: signal.Signals(s).name)
+def test_a_node_started_as_ros2_run_starts_it_stops_quietly_once_up(signum):
+    # No signals held from its exec: threads that its imports start (numpy's) may take the
+    # signal, which the node's handler then records as a stop like the others.
+    import subprocess
+    import sys
+    import time
+    node = subprocess.Popen([sys.executable, "-m", NODES["monitor_node"]],
+                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE)
+    try:
+        import os
+        import select
+        deadline = time.monotonic() + EXIT_DEADLINE
+        said = b""
+        while b"[monitor_node]: checking" not in said and time.monotonic() < deadline:
+            if select.select([node.stderr], [], [], 0.5)[0]:  # its start line: spinning next
+                chunk = os.read(node.stderr.fileno(), 65536)
+                if not chunk:
+                    break
+                said += chunk
+        assert b"[monitor_node]: checking" in said, said
+        node.send_signal(signum)
+        code = node.wait(timeout=EXIT_DEADLINE)
+        rest = node.stderr.read().decode(errors="replace")
+    finally:
+        if node.poll() is None:
+            node.kill()
+    assert code == 0, (code, rest)
+    for bad in ("Traceback", "Exception ignored", "KeyboardInterrupt"):
+        assert bad not in rest, rest

@@ -649,6 +649,8 @@ def test_jumpctl_discovers_a_stack_that_has_no_daemon_past_a_stale_socket(start_
     start_stack(params={"sim_node": {"real_time_factor": 1.0}})  # a 1 m jump takes 1.5 s
     assert stack_client.stack_ready(READY)
     stale = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    with contextlib.suppress(FileNotFoundError):  # an earlier daemon's, killed: the same case
+        os.unlink(socket_path("/"))
     stale.bind(socket_path("/"))
     stale.close()  # the file stays, nobody listens
     # stderr on a terminal: the paced jump's feedback as one live line, rewritten in place

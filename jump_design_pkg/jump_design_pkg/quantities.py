@@ -73,8 +73,8 @@ CONSTANT_FIELDS: dict[str, str] = {q.key: q.field for q in CONSTANTS}
 # Unit of every JSON key of a design, constants included.
 UNITS: dict[str, str] = {q.key: q.unit for q in DESIGN + CONSTANTS}
 
-# The names of a design's and a run's settings, here with the table so that jumpctl's parser
-# needs neither numpy (the model) nor rclpy (the wire module), which re-export them.
+# The names of a design's settings, here with the table so that jumpctl's parser needs no
+# numpy (the model, which re-exports them).
 SIZINGS = ("paper", "strict")  # model.SIZINGS: how the leg is sized (index = the msg field)
 # Constants whose 0 means "none" (no foot) rather than a value out of range (model.py)
 OPTIONAL_CONSTANTS = ("k_foot",)

@@ -28,7 +28,7 @@ from rclpy.task import Future
 
 from jump_msgs_defs.action import SimulateJump, SimulateSweep
 from jump_msgs_defs.msg import Design as DesignMsg
-from jump_msgs_defs.msg import JumpVerdict, SimSettings
+from jump_msgs_defs.msg import JumpState, JumpVerdict, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
 
 from jump_stack_pkg.wire import (ACTION_QOS, DESIGN_SERVICE, SIMULATE_ACTION, SWEEP_ACTION,
@@ -217,6 +217,10 @@ SERVER_GONE_AFTER = 3.0  # [s]
 # Verdicts a client remembers, the oldest forgotten first: every one on the topic arrives,
 # a sweep's rows and auto mode's designs too.
 KEPT_VERDICTS = 10000  # [verdicts]
+# The feedback topic and the result service are not ordered: a run's last phase (SETTLED or
+# ENDED) may come after its result. simulate() with on_feedback waits this long for it [s].
+FEEDBACK_TAIL = 2.0  # [s]
+LAST_PHASES = (JumpState.PHASE_SETTLED, JumpState.PHASE_ENDED)
 
 
 class StackClient(DesignClient):
@@ -275,6 +279,16 @@ class StackClient(DesignClient):
         self.last_failure = ""
         with self._verdict_arrived:  # a verdict on an earlier run of this design is stale now
             self._verdicts.pop(design.design_id, None)
+        ended = threading.Event()  # the run's last phase has come as feedback
+        if on_feedback is not None:
+            told = on_feedback
+
+            def on_feedback(state: JumpState) -> None:
+                try:
+                    told(state)
+                finally:
+                    if state.phase in LAST_PHASES:
+                        ended.set()
         callback = self._guarded(on_feedback, lambda msg: msg.feedback.state)
         goal_future = self._action.send_goal_async(SimulateJump.Goal(
             design=design, settings=settings, include_trajectory=include_trajectory),
@@ -291,7 +305,10 @@ class StackClient(DesignClient):
             verdict = self._verdicts.get(design.design_id)
             return f"the run is gone: {verdict.reason}" if verdict and verdict.missing else ""
 
-        return self._await_result(handle, self._action, "the sim node", timeout_sec, run_gone)
+        result = self._await_result(handle, self._action, "the sim node", timeout_sec, run_gone)
+        if result is not None and callback is not None:
+            ended.wait(FEEDBACK_TAIL)
+        return result
 
     def _guarded(self, on_feedback, part):
         """A feedback callback for send_goal_async that hands on_feedback part(message), or

@@ -11,7 +11,7 @@ from typing import Callable, Optional
 
 import rclpy
 from rclpy.exceptions import ParameterException
-from rclpy.executors import Executor, ExternalShutdownException
+from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
@@ -24,9 +24,9 @@ except ImportError:  # pragma: no cover - other rclpy layouts
 # Set by jump_sim_pkg.ros.stack.Stack for the nodes it starts: the launcher's pid. Such a node asks
 # the kernel for SIGTERM when its parent dies (PR_SET_PDEATHSIG), so a launcher killed with
 # SIGKILL leaves no orphans; if the parent is already gone, the node does not start.
-# That SIGTERM alone is not enough: under load a node can stay blocked in rcl_wait with
-# rclpy's signal thread never woken. So a watchdog thread also looks at the parent
-# and, once it is gone, asks again with a SIGTERM of its own and then ends the process for good.
+# That SIGTERM alone is not enough: under load a node can stay blocked in rcl_wait with its
+# stop never acted on. So a watchdog thread also looks at the parent and, once it is gone,
+# asks again with a SIGTERM of its own and then ends the process for good.
 PARENT_PID_ENV = "JUMP_STACK_PARENT_PID"
 _PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
 ORPHAN_POLL_PERIOD = 0.25  # [s] how often the watchdog looks at the parent
@@ -52,30 +52,38 @@ def release_stop_signals() -> None:
 
 
 class StopSignals:
-    """SIGINT and SIGTERM taken by one thread of their own (sigwait), never by a handler.
+    """SIGINT and SIGTERM recorded as a stop, never raised into the code that runs.
 
     rclpy's handlers shut the context down at whatever moment the signal comes, and a node
     being built on a context shut down under it fails in rclpy's C code (an executor's guard
-    condition: RCLError, then 'Exception ignored in Executor.__del__'). Here the signals are
-    held in every thread, and this one thread records the stop; the context is shut down
-    only once the node is spinning (arm()), where a shutdown is what ends the spin. Before
-    that, start-up runs to the next step and looks at `requested`.
+    condition: RCLError, then 'Exception ignored in Executor.__del__'). Here a stop is only
+    recorded; the context is shut down only once the node is spinning (arm()), where a
+    shutdown is what ends the spin. Before that, start-up runs to the next step and looks at
+    `requested`. The signals are held in this thread and every thread it starts, and one
+    thread of their own takes them (sigwait); a thread that was already running and does
+    not hold them (an import's, numpy's BLAS threads) may take one instead, so a Python
+    handler, which runs on the main thread, records it the same way.
     """
 
     def __init__(self) -> None:
-        hold_stop_signals()  # before any thread is started, so every thread holds them
-        self._lock = threading.Lock()
+        hold_stop_signals()
+        self._lock = threading.RLock()  # the handler runs on the main thread, maybe in arm()
         self._armed = False
         self.requested = False
+        for signum in STOP_SIGNALS:
+            signal.signal(signum, lambda *_: self._stop())
         threading.Thread(target=self._wait, daemon=True, name="stop-signals").start()
 
     def _wait(self) -> None:
         while True:
             signal.sigwait(STOP_SIGNALS)
-            with self._lock:
-                self.requested = True
-                if self._armed:
-                    rclpy.try_shutdown()
+            self._stop()
+
+    def _stop(self) -> None:
+        with self._lock:
+            self.requested = True
+            if self._armed:
+                rclpy.try_shutdown()
 
     def arm(self) -> bool:
         """From now on a stop shuts the context down; False if one came already."""
@@ -132,15 +140,13 @@ def run_node(make_node: Callable[[], Node], args=None,
             sys.exit(2)
         if stop.requested:
             return
-        executor = make_executor() if make_executor is not None else None
+        # built before arm(): an executor built on a context a stop has shut down fails
+        executor = make_executor() if make_executor is not None else SingleThreadedExecutor()
+        executor.add_node(node)
         if not stop.arm():
             return
         try:
-            if executor is None:
-                rclpy.spin(node)
-            else:
-                executor.add_node(node)
-                executor.spin()
+            executor.spin()
         except ExternalShutdownException:
             pass
         except RCLError:

@@ -34,10 +34,7 @@ def cmd_design(args) -> int:
         design = design_convert.design_msg_to_dict(response.design)
     else:  # the design library in this process: the answer the service gives with Table II
         from jump_design_pkg import model
-        try:
-            answer, objective = design_convert.answer_request(request, model.Constants())
-        except Refused as error:
-            raise Refused.of(str(error)) from None
+        answer, objective = design_convert.answer_request(request, model.Constants())
         design = model.design_report(answer, objective, design_convert.new_design_id())
     print(json.dumps(design, indent=2) if args.json else design_table(design))
     return EXIT_OK
@@ -52,10 +49,7 @@ def cmd_export(args) -> int:
     check_out_file(args.urdf, ".urdf", "--urdf")
     check_out_file(args.mjcf, ".xml", "--mjcf")
     from jump_design_pkg import model
-    try:
-        design, _ = design_convert.answer_request(design_request(args), model.Constants())
-    except Refused as error:
-        raise Refused.of(str(error)) from None
+    design, _ = design_convert.answer_request(design_request(args), model.Constants())
     from jump_sim_pkg.core import export
     from jump_sim_pkg.core.robot import RobotSpec
     robot = RobotSpec.of_design(design)
@@ -182,11 +176,8 @@ def _sweep_plan(args, request):
         import dataclasses
         config = dataclasses.replace(config, landing=LANDING_NAMES[args.landing])
     settings = sweep.SweepSettings(constants=constants, config=config, sizing=args.sizing)
-    try:
-        points = grid.points()
-        settings.check()
-    except Refused as error:
-        raise Refused.of(str(error)) from None
+    points = grid.points()
+    settings.check()
     return grid, settings, points
 
 
@@ -224,11 +215,10 @@ def _write_sweep_rows(rows, args) -> None:
 
 def _on_cluster(work, scheduler: Optional[str]):
     """work(), with a scheduler that cannot be reached or parsed reported in one line."""
-    from jump_sim_pkg.core.sweep import Refused
     try:
         return work()
-    except Refused as error:
-        raise Refused.of(str(error)) from None
+    except Refused:  # a ValueError too, but the grid's or the settings', not the address's
+        raise
     except ValueError as error:  # a malformed address
         raise Refused.of(f"--scheduler {scheduler!r}: {error}") from None
     except (OSError, TimeoutError) as error:

@@ -14,7 +14,7 @@
   jumpctl plot   [--out DIR]
 
 `design` and `export` answer from the design library in this process (`design --service`: from
-the design node); `sweep` runs the sweep library (a local Dask cluster, or --scheduler). `jump`
+the design node); `sweep` runs the sweep library (here or on a local Dask cluster, or --scheduler). `jump`
 talks to the running stack over ROS 2; where none answers within a few seconds it starts the
 nodes it needs for the one call. Exit status: 0 success (jump: the verdict passed), 1 the
 verdict failed, 2 the input was refused.

@@ -1,2 +1,3 @@
-"""The physics of a jump, pure MuJoCo and numpy: nothing here imports rclpy or a message
-package (tests/test_architecture.py reads the imports)."""
+"""The physics of a jump and what is made of it (MuJoCo, numpy; Dask for sweeps, matplotlib
+for renders): nothing here imports rclpy or a message package (tests/test_architecture.py
+reads the imports)."""

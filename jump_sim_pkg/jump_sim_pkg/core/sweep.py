@@ -43,10 +43,10 @@ MAX_WORKERS = 64  # [-]
 # How the default (no workers, no scheduler) chooses: it runs the first PROBE_ROWS rows in
 # this process, timing them, and goes on here unless a local cluster, started now, would
 # finish the rest sooner: LOCAL_CLUSTER_START (the cluster up and its workers' imports to their
-# first design; bench_sweep measures it) plus the rest at CLUSTER_SPEEDUP times this
-# process's pace, against the rest here. bench_sweep --where on a 2-core machine: the cluster
-# of 2 up and its workers' imports done in 2.4 s, and 2 workers 1.44-1.5 times as fast as
-# this process alone.
+# first design; bench_sweep measures it) plus the rest at CLUSTER_SPEEDUP_PER_WORKER times
+# this process's pace per worker, against the rest here. bench_sweep --where on a 2-core
+# machine: the cluster of 2 up and its workers' imports done in 2.2-2.4 s, and 2 workers
+# 1.44-1.5 times as fast as this process alone.
 PROBE_ROWS = 3  # [-]
 LOCAL_CLUSTER_START = 2.5  # [s]
 CLUSTER_SPEEDUP_PER_WORKER = 0.72  # [-] of a worker, against this process alone
@@ -136,10 +136,7 @@ class SweepSettings:
         if self.sizing not in model.SIZINGS:
             raise Refused("sizing", f"must be one of {', '.join(model.SIZINGS)}, "
                             f"got {self.sizing!r}")
-        try:
-            model.check_constants(self.constants)
-        except Refused as error:
-            raise Refused(error.field, error.reason) from None
+        model.check_constants(self.constants)
         try:
             dataclasses.replace(self.config, force_scale=1.0).check()
         except ValueError as error:
@@ -240,13 +237,13 @@ def run_sweep(points: Sequence[DesignPoint], settings: SweepSettings = SweepSett
         started = time.perf_counter()
         done = _run_here(points, settings, rows, on_row, should_stop,
                          min(PROBE_ROWS, len(points)))
+        if done < min(PROBE_ROWS, len(points)) or (should_stop is not None and should_stop()):
+            return rows  # stopped: nothing more is started
         workers, why = choose_where(len(points) - done,
                                     (time.perf_counter() - started) / max(done, 1),
                                     len(os.sched_getaffinity(0)) or 1)
         if on_choice is not None:
             on_choice(why)
-        if done < min(PROBE_ROWS, len(points)):  # stopped
-            return rows
     if scheduler is None and workers == 1:
         _run_here(points, settings, rows, on_row, should_stop, len(points), done)
         return rows
@@ -256,8 +253,10 @@ def run_sweep(points: Sequence[DesignPoint], settings: SweepSettings = SweepSett
 
 
 def choose_where(rows_left: int, seconds_per_row: float, cores: int) -> tuple[int, str]:
-    """Where the default runs the rows left: (1, why) in this process, or (cores, why) on a
-    local cluster started for them, whichever the estimate finishes sooner."""
+    """Where the default runs the rows left: (1, why) in this process, or (workers, why) on a
+    local cluster of a worker per core (at most MAX_WORKERS) started for them, whichever the
+    estimate finishes sooner."""
+    cores = min(cores, MAX_WORKERS)
     here = rows_left * seconds_per_row
     speedup = max(1.0, CLUSTER_SPEEDUP_PER_WORKER * cores)
     cluster = LOCAL_CLUSTER_START + here / speedup

@@ -50,8 +50,9 @@ class SweepNode(Node):
     def __init__(self) -> None:
         super().__init__("sweep_node")
         self.declare_parameter("workers", 0, ParameterDescriptor(
-            description="local Dask workers for a goal that asks for none; 0 = one per core, "
-                        "1 = in this process",
+            description="local Dask workers for a goal that asks for none; 0 = chosen (in "
+                        "this process, or a local cluster of one per core where that is "
+                        "sooner: sweep.choose_where), 1 = in this process",
             integer_range=[IntegerRange(from_value=0, to_value=1024)]))
         self.declare_parameter("scheduler", "", ParameterDescriptor(
             description="address of an existing Dask scheduler (tcp://host:8786) for goals "
