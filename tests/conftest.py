@@ -2,7 +2,6 @@
 
 import subprocess
 import tempfile
-import time
 
 import pytest
 
@@ -12,17 +11,12 @@ from jump_sim_pkg.ros.stack import Stack
 # [s] for any event a test waits on: a loaded 2-core machine (a second `make test` beside this
 # one) has taken over 10 s for what a quiet one does in 1; a test that passes waits far less.
 DEADLINE = 60.0
-POLL = 0.02  # [s]
 
 
 def wait_until(ready, timeout: float = DEADLINE) -> bool:
-    """Look at ready() every POLL until it is true or timeout passes; its last answer."""
-    deadline = time.monotonic() + timeout
-    while not ready():
-        if time.monotonic() >= deadline:
-            return bool(ready())
-        time.sleep(POLL)
-    return True
+    """Look at ready() until it is true or timeout passes; its last answer, as a bool."""
+    from jump_stack_pkg.client import poll_until
+    return bool(poll_until(ready, timeout))
 
 
 def wait_matched(*subscriptions, timeout: float = DEADLINE) -> None:

@@ -9,9 +9,10 @@ import signal
 import subprocess
 import sys
 import threading
-import time
 
 import pytest
+
+from conftest import wait_until
 
 from jump_sim_pkg.core import sweep
 from jump_sim_pkg.core.jump import Landing, SimConfig
@@ -26,11 +27,7 @@ def without_wall_time(row: dict) -> dict:
 
 
 def _wait_for(predicate, timeout: float, what: str) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > deadline:
-            raise AssertionError(f"{what} within {timeout:g} s")
-        time.sleep(0.1)
+    assert wait_until(predicate, timeout), f"{what} within {timeout:g} s"
 
 
 @pytest.fixture

@@ -41,12 +41,13 @@ RESEND_AFTER = 1.0  # a design request still unanswered after this is sent again
 POLL_PERIOD = 0.01  # [s]
 
 
-def poll_until(ready: Callable[[], bool], timeout_sec: float, context: Context) -> bool:
+def poll_until(ready: Callable[[], bool], timeout_sec: float,
+               context: Optional[Context] = None) -> bool:
     """Look at ready() every POLL_PERIOD until it is true, timeout_sec passes or the context
-    shuts down; its last answer."""
+    (if given) shuts down; its last answer."""
     deadline = time.monotonic() + timeout_sec
     while not ready():
-        if time.monotonic() >= deadline or not context.ok():
+        if time.monotonic() >= deadline or (context is not None and not context.ok()):
             return ready()
         time.sleep(POLL_PERIOD)
     return True
