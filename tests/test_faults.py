@@ -79,8 +79,8 @@ def test_ctrl_c_to_the_process_group_stops_the_stack_without_a_traceback(stack_c
 
 def test_a_second_stack_in_the_same_domain_is_refused_naming_the_running_one(start_stack,
                                                                             stack_client):
-    start_stack(nodes=("design_node",))
-    assert stack_client.wait_for_service(READY)
+    start_stack(nodes=("design_node", "sim_node", "monitor_node", "sweep_node"))
+    assert stack_client.stack_ready(READY) and stack_client.sweep_ready(READY)
     # a longer look than the default 4 s: a new process here now and then discovers a running
     # node only after 2-3 s, and this test is about the refusal, not the look's length
     second = subprocess.Popen([str(ROOT / "jumpctl"), "up"], stdout=subprocess.PIPE,
@@ -94,7 +94,8 @@ def test_a_second_stack_in_the_same_domain_is_refused_naming_the_running_one(sta
             stdout, stderr = second.communicate(timeout=30)
     second.stderr = stderr
     assert second.returncode == 2, second.stderr
-    assert "design_node already running" in second.stderr
+    # every node of the running stack named, not only the first one discovery found
+    assert "design_node, monitor_node, sim_node, sweep_node already running" in second.stderr
     assert "Traceback" not in second.stderr
 
 
@@ -242,3 +243,106 @@ def test_a_goal_whose_magnitudes_overflow_is_refused_by_field_not_reported_ok(
     ran = stack_client.simulate(good, SimSettings(landing_mode=SimSettings.LANDING_NONE),
                                 timeout_sec=DEADLINE)
     assert ran is not None and ran.success, stack_client.last_failure
+
+
+# A few hundred bytes that expand to 9^9 strings once walked (the "billion laughs"), and
+# nesting past Python's recursion limit, in a declared parameter's value: both refused before
+# anything starts, naming the file.
+_ALIAS_BOMB = ("sim_node:\n  ros__parameters:\n    real_time_factor: [&a [x, x, x, x, x, x, x, x, x]"
+               + "".join(f", &{chr(98 + i)} [{', '.join(['*' + chr(97 + i)] * 9)}]"
+                         for i in range(8)) + "]\n")
+
+
+@pytest.mark.parametrize("text, reason", [
+    (_ALIAS_BOMB, "aliases are not allowed"),
+    ("sim_node:\n  ros__parameters:\n    real_time_factor: " + "[" * 5000 + "]" * 5000 + "\n",
+     "nested deeper than"),
+])
+def test_a_params_file_bomb_is_refused_by_name_before_anything_starts(tmp_path, text, reason):
+    bomb = tmp_path / "bomb.yaml"
+    bomb.write_text(text)
+    done = run_jumpctl("up", "--params-file", str(bomb), timeout=120.0)
+    assert done.returncode == 2, (done.stdout, done.stderr)
+    lines = [line for line in done.stderr.splitlines() if line.startswith("jumpctl:")]
+    assert len(lines) == 1, done.stderr
+    assert "--params-file" in lines[0] and str(bomb) in lines[0] and reason in lines[0], lines
+    assert "Traceback" not in done.stderr
+
+
+def test_a_stopped_daemon_is_said_of_never_waited_on_silently():
+    """SIGSTOP of `jumpctl up` (its daemon): the kernel still accepts connections, so a caller
+    hears nothing. Stopped before a call, `jumpctl jump` says so and runs the jump without it;
+    stopped during one, the call ends saying the daemon went silent, long before the jump's
+    own bound (600 s)."""
+    from jump_sim_pkg.cli import daemon
+
+    # paced, so that a jump lasts long enough (some 14 s) to stop the daemon during it
+    up = subprocess.Popen([str(ROOT / "jumpctl"), "up", "--param",
+                           "sim_node:real_time_factor=0.05"], stdin=subprocess.DEVNULL,
+                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                          start_new_session=True)
+    jump = ["jump", "--jump-rate", "0.92", "--leg-length", "0.1", "--mass-rate", "1.9",
+            "--landing", "none"]
+    try:
+        assert wait_until(lambda: daemon.call("", {"command": "ping"}) == {"pong": True},
+                          timeout=2 * DEADLINE), "jumpctl up's daemon never answered"
+        os.kill(up.pid, signal.SIGSTOP)
+        try:
+            done = run_jumpctl(*jump, timeout=600.0)
+        finally:
+            os.kill(up.pid, signal.SIGCONT)
+        assert done.returncode == 0, done.stderr
+        assert "did not answer within" in done.stderr, done.stderr
+        assert "finding the stack without it" in done.stderr, done.stderr
+        assert wait_until(lambda: daemon.call("", {"command": "ping"}) == {"pong": True}), \
+            "the daemon did not serve again after SIGCONT"
+
+        caller = subprocess.Popen([str(ROOT / "jumpctl"), *jump], stdout=subprocess.PIPE,
+                                  stderr=subprocess.PIPE, text=True)
+        said = []
+        try:
+            for line in caller.stderr:  # the daemon relays the jump's phases as it runs
+                said.append(line)
+                if line.startswith("jump ") and "stroke" in line:
+                    break
+            assert any("stroke" in line for line in said), said
+            os.kill(up.pid, signal.SIGSTOP)
+            said.extend(caller.stderr)
+            assert caller.wait(timeout=10 * DEADLINE) != 0, said
+        finally:
+            os.kill(up.pid, signal.SIGCONT)
+            if caller.poll() is None:
+                caller.kill()
+        assert any(f"went silent for {daemon.SILENCE_TIMEOUT:g} s" in line
+                   for line in said), said
+    finally:
+        if up.poll() is None:
+            os.killpg(up.pid, signal.SIGINT)
+            try:
+                up.wait(timeout=DEADLINE)
+            except subprocess.TimeoutExpired:
+                os.killpg(up.pid, signal.SIGKILL)
+                up.wait()
+
+
+def test_jumpctl_down_stops_a_stack_started_elsewhere_and_says_when_there_is_none(
+        stack_client):
+    up, children = _start_up(stack_client, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL)
+    try:
+        from jump_sim_pkg.cli import daemon
+        assert wait_until(lambda: daemon.call("", {"command": "ping"}) == {"pong": True},
+                          timeout=2 * DEADLINE), "jumpctl up's daemon never answered"
+        done = run_jumpctl("down", timeout=2 * DEADLINE)
+        assert done.returncode == 0, done.stderr
+        assert f"stopped (jumpctl up, pid {up.pid})" in done.stderr, done.stderr
+        assert up.wait(timeout=DEADLINE) == 0  # a clean stop, as on Ctrl-C
+        assert wait_until(lambda: not [pid for pid in children if _alive(pid)])
+        again = run_jumpctl("down", timeout=DEADLINE)
+        assert again.returncode == 1 and "no `jumpctl up` of this user serves" in again.stderr
+    finally:
+        if up.poll() is None:
+            os.killpg(up.pid, signal.SIGKILL)
+        for pid in children:
+            if _alive(pid):
+                os.kill(pid, signal.SIGKILL)

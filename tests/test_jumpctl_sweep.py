@@ -34,7 +34,8 @@ def test_a_failing_row_makes_the_exit_status_1_and_json_lines_carry_each_jump():
     rows = [json.loads(line) for line in done.stdout.splitlines()]
     assert [row["verdict"]["passed"] for row in rows] == [True, False]
     assert [row["sim"]["settings"]["force_scale"] for row in rows] == [1.0, 0.9]
-    assert set(rows[0]) == {"design", "sim", "verdict"}
+    assert set(rows[0]) == {"index", "point", "design", "sim", "verdict"}
+    assert [row["index"] for row in rows] == [0, 1]
 
 
 @pytest.mark.parametrize("args, named", [
@@ -63,7 +64,7 @@ def test_a_sweep_row_is_the_object_jumpctl_jump_prints_for_that_design(start_sta
     swept = run_jumpctl("sweep", *design_args, "--json", "--workers", "1")
     assert jumped.returncode == 0 and swept.returncode == 0, (jumped.stderr, swept.stderr)
     one, row = json.loads(jumped.stdout), json.loads(swept.stdout)
-    assert set(one) == set(row)
+    assert set(one) | {"index", "point"} == set(row)  # a row says where in its grid it is
     # The monitor notes when the design node's design reached it only echoed in the result (a
     # discovery race of the design topic); the figures it judged are the same either way.
     note = " (design not heard on the design topic; judged against the echoed design)"

@@ -10,7 +10,7 @@ from mcap.reader import make_reader
 from mcap_ros2.reader import read_ros2_messages
 
 from jump_msgs_defs.msg import JumpState
-from jump_sim_pkg.ros.record import TOPICS, type_name
+from jump_sim_pkg.ros.record import TOPICS, offered_qos, type_name
 
 from conftest import run_jumpctl
 
@@ -44,7 +44,18 @@ def test_a_recorded_jump_reads_back_with_an_independent_reader(start_stack, stac
         messages.setdefault(message.channel.topic, []).append(message)
     # ros2 bag's own index of the bag says the same
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    assert meta["storage_identifier"] == "mcap"
+    assert meta["storage_identifier"] == "mcap" and meta["ros_distro"] == "jazzy"
+    # each topic with the QoS its publishers offer, read back by rosbags' own reader: a replay
+    # offers transient local where the stack keeps history (the design, results, verdicts)
+    from rosbags.interfaces import QosDurability, QosReliability
+    from rosbags.rosbag2 import Reader
+    with Reader(bag) as reader:
+        offered = {c.topic: c.ext.offered_qos_profiles for c in reader.connections}
+    assert offered == {"/" + topic.lstrip("/"): [offered_qos(qos)] for topic, _, qos in TOPICS}
+    assert offered["/jump/design"][0].durability == QosDurability.TRANSIENT_LOCAL
+    assert offered["/jump/verdict"][0].durability == QosDurability.TRANSIENT_LOCAL
+    assert offered["/joint_states"][0].reliability == QosReliability.RELIABLE
+    assert offered["/jump/state"][0].reliability == QosReliability.BEST_EFFORT
     assert {t["topic_metadata"]["name"]: t["message_count"]
             for t in meta["topics_with_message_count"] if t["message_count"]} == {
         topic: len(found) for topic, found in messages.items()}

@@ -19,6 +19,7 @@ from jump_msgs_defs.action import SimulateJump
 from jump_msgs_defs.msg import JumpResult, JumpState, JumpTrajectory, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
 from rcl_interfaces.srv import GetParameters
+from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
@@ -166,15 +167,23 @@ def test_a_feedback_callback_that_raises_costs_the_goal_nothing(start_stack, sta
 def test_joint_states_at_a_rate_of_their_own(start_stack, stack_client):
     start_stack(params={"sim_node": {"publish_rate": 1000.0, "joint_state_rate": 50.0}})
     assert stack_client.stack_ready(READY)
-    states, joints = [], []
-    wait_matched(stack_client.node.create_subscription(JumpState, "/jump/state", states.append,
-                                                       SENSOR_STATE),
-                 stack_client.node.create_subscription(JointState, "/joint_states",
-                                                       joints.append, SENSOR_STATE))
+    states, joints, by_default, best_effort = [], [], [], []
+    node = stack_client.node
+    # reliable, as ROS's joint state publishers are: a subscriber with default QoS (depth 10)
+    # and a best-effort one both receive it; a deep reliable one keeps every message of an
+    # unpaced run, whatever the load on the machine
+    wait_matched(node.create_subscription(JumpState, "/jump/state", states.append,
+                                          SENSOR_STATE),
+                 node.create_subscription(JointState, "/joint_states", joints.append,
+                                          QoSProfile(depth=1000)),
+                 node.create_subscription(JointState, "/joint_states", by_default.append, 10),
+                 node.create_subscription(JointState, "/joint_states", best_effort.append,
+                                          SENSOR_STATE))
     result = stack_client.simulate(design(stack_client), SimSettings())
     assert result.success, result.message
     stamp = lambda msg: msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec  # noqa: E731
     assert_on_grid([stamp(j) for j in joints], 0.02)
+    assert wait_until(lambda: by_default and best_effort), (len(by_default), len(best_effort))
     # the state stream keeps publish_rate, 1 kHz: its shortest gap is 1 ms
     ours = [stamp(s) for s in states if s.design_id == result.result.design_id]
     assert min(b - a for a, b in zip(ours, ours[1:])) < 1.5e-3

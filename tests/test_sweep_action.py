@@ -84,3 +84,59 @@ def test_cancelling_a_sweep_returns_the_rows_done(start_stack, stack_client):
     result = results[0]
     assert result is not None and not result.success and result.message.startswith("cancelled")
     assert 1 <= result.rows_done < 40 and len(result.results) == result.rows_done
+
+
+def test_a_goal_may_name_only_the_schedulers_and_workers_the_node_allows(start_stack,
+                                                                          stack_client):
+    """Dask's protocol carries pickles: a scheduler a peer names is code the node would run.
+    Port 9 (discard) on this machine has no Dask scheduler: a node that tried to connect
+    would answer with Dask's connection error, not with the refusal."""
+    allowed = "tcp://127.0.0.1:9"
+    start_stack(nodes=("sweep_node",), params={"sweep_node": {
+        "allowed_schedulers": f"tcp://127.0.0.1:8, {allowed}", "max_workers": 2}})
+    base = dict(leg_length=[0.1], jump_rate=[0.92], mass_rate=[1.9])
+    for goal, field, says in [
+            (SimulateSweep.Goal(scheduler="tcp://10.255.255.1:8786", **base), "scheduler",
+             "allowed_schedulers parameter (tcp://127.0.0.1:8, tcp://127.0.0.1:9)"),
+            (SimulateSweep.Goal(workers=64, **base), "workers", "at most 2 local workers")]:
+        result = stack_client.sweep(goal, timeout_sec=60.0)
+        assert result is not None and not result.success
+        assert result.message.startswith(field) and says in result.message, result.message
+        assert result.rows_done == 0
+    # an allowed one is tried: no scheduler there, so a connection failure, reported
+    result = stack_client.sweep(SimulateSweep.Goal(scheduler=allowed, **base),
+                                timeout_sec=120.0)
+    assert result is not None and not result.success
+    assert result.message.startswith("scheduler: ") and "allowed" not in result.message, \
+        result.message
+
+
+def test_a_goal_answered_after_its_client_gave_up_is_cancelled_not_run_for_nobody():
+    import pathlib
+    import queue
+    import subprocess
+    import sys
+
+    from jump_stack_pkg.client import GOAL_ANSWER_WAIT, StackClient
+
+    server = subprocess.Popen([sys.executable, str(pathlib.Path(__file__).with_name(
+        "late_goal_answer_server.py")), "/late_goal"], stdout=subprocess.PIPE, text=True)
+    said: "queue.SimpleQueue[str]" = queue.SimpleQueue()
+    threading.Thread(target=lambda: [said.put(line) for line in server.stdout],
+                     daemon=True).start()
+    try:
+        with StackClient("test_late_goal", namespace="/late_goal") as client:
+            probe = SimulateSweep.Goal(leg_length=[0.1], jump_rate=[0.92], workers=999)
+            assert wait_until(lambda: client.sweep(probe) is None
+                              and client.last_failure == "the sweep node refused the goal",
+                              timeout=4 * DEADLINE), "the server never answered a probe"
+            result = client.sweep(no_landing_goal(leg_length=[0.1], jump_rate=[0.92]),
+                                  timeout_sec=60.0)
+            assert result is None
+            assert client.last_failure == (f"no sweep node accepted the goal within "
+                                           f"{GOAL_ANSWER_WAIT:g} s")
+            # the server accepts it later; the client, still spinning, cancels it then
+            assert said.get(timeout=DEADLINE).strip() == "cancelled"
+    finally:
+        server.kill()
+        server.wait(timeout=DEADLINE)

@@ -7,10 +7,9 @@ import dataclasses
 import functools
 import pathlib
 
-import yaml
-
 from jump_design_pkg.errors import Refused
 from jump_design_pkg.motor import Motor, motor_of
+from jump_design_pkg.plain_yaml import load_plain_yaml
 
 CATALOG_FILE = pathlib.Path(__file__).with_name("motors.yaml")
 # A motor file is a handful of lines; anything larger is not one (and is not parsed).
@@ -26,23 +25,8 @@ class CatalogEntry:
     motor: Motor
 
 
-class _PlainLoader(yaml.SafeLoader):
-    """safe_load without aliases: a motor file has no use for them, and an alias bomb (a few
-    hundred bytes that expand to gigabytes) is refused at its first alias."""
-
-    def compose_node(self, parent, index):
-        if self.check_event(yaml.AliasEvent):
-            event = self.peek_event()
-            raise yaml.YAMLError(f"aliases are not allowed (line {event.start_mark.line + 1})")
-        return super().compose_node(parent, index)
-
-
 def _load_yaml(text: str, where: str):
-    try:
-        return yaml.load(text, Loader=_PlainLoader)  # noqa: S506 - a SafeLoader subclass
-    except (yaml.YAMLError, RecursionError) as error:
-        reason = "nested too deeply" if isinstance(error, RecursionError) else str(error)
-        raise Refused(where, f"not a YAML mapping of a motor: {reason}") from None
+    return load_plain_yaml(text, where, "a YAML mapping of a motor")
 
 
 @functools.lru_cache(maxsize=1)

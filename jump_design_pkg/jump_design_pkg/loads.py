@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 from typing import Callable, Union
 
 import numpy as np
@@ -159,9 +160,25 @@ def strictly_sized(make: Callable[[float], object]):
         scale *= step
         design = make(scale)
         if abs(step - 1.0) <= STRICT_TOLERANCE:
-            return dataclasses.replace(design, sizing="strict")
+            return dataclasses.replace(_covering(make, scale, design), sizing="strict")
     raise Refused("sizing", "strict: no leg diameter covers the loads (the fixed point "
                       f"in d did not settle in {STRICT_MAX_ITERATIONS} steps)")
+
+
+def _covering(make: Callable[[float], object], scale: float, design):
+    """The fixed point's design, its leg widened where rounding left it a hair short of the
+    loads (a margin of 0.99999999999946 k_saf was seen): a sizing that says it covers a load
+    must, so the smallest margin is at least k_saf. The margin grows as d^2, and each step
+    widens d by a little more than the shortfall's square root."""
+    for _ in range(STRICT_MAX_ITERATIONS):
+        smallest = min(float(getattr(design, margin)) for _, margin, _ in LEG_LOADS.values())
+        short = design.constants.k_saf / smallest
+        if short <= 1.0:
+            return design
+        scale *= math.sqrt(short) * (1.0 + 4.0 * sys.float_info.epsilon)
+        design = make(scale)
+    raise Refused("sizing", "strict: no leg diameter covers the loads (it did not reach "
+                            f"k_saf in {STRICT_MAX_ITERATIONS} steps)")
 
 
 # The stiffest-foot solve: the feet it tries, as multiples of the leg's axial stiffness, and how

@@ -44,6 +44,8 @@ def test_strict_sizing_meets_its_constraint_to_1e_9_with_the_smallest_leg(j_hat,
     strict, _ = model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat, c=c, sizing="strict")
     assert strict.sizing == "strict"
     assert abs(_min_margin(strict) / k_saf - 1.0) < 1e-9  # on the constraint: binding
+    assert _min_margin(strict) >= k_saf  # and never a hair short of it
+    assert not model.limits_broken(strict)
     paper, _ = model.solve_design(l, jump_rate=j_hat, mass_rate=m_hat, c=c)
     # the same robot but for its leg: the same J^, m^ and F^ (every mass and F scale with d^2)
     for key in ("J_hat", "m_hat", "F_hat", "e_los", "h_max"):
@@ -71,6 +73,7 @@ def test_strict_sizing_of_a_force_mass_rate_question_holds_the_leg_too():
     paper, _ = model.solve_design(0.1, force_mass_rate=30.0, mass_rate=0.2)
     assert model.limits_broken(paper) == ["stroke", "landing"]
     assert not model.limits_broken(strict) and abs(_min_margin(strict) - 1.0) < 1e-9
+    assert _min_margin(strict) >= 1.0
     assert float(strict.F_hat) == pytest.approx(30.0, rel=1e-12)
 
 

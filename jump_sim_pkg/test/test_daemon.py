@@ -72,7 +72,25 @@ def test_a_caller_gets_its_feedback_in_order_then_the_answer():
     ours.close()
     reader.join(10.0)
     theirs.close()
-    assert read == [{"feedback": {"phase": p}} for p in range(5)] + [{"exit": 0}]
+    assert [line for line in read if line != daemon.ALIVE] == (
+        [{"feedback": {"phase": p}} for p in range(5)] + [{"exit": 0}])
+
+
+def test_a_call_without_news_says_it_is_alive_every_heartbeat():
+    # what lets a caller tell a long quiet call (a queued jump) from a stopped daemon
+    ours, theirs = socket.socketpair()
+    lines = daemon._Lines(_writer(ours))
+    theirs.settimeout(10 * daemon.HEARTBEAT)
+    with theirs.makefile("rb") as heard:
+        assert json.loads(heard.readline()) == daemon.ALIVE
+        assert json.loads(heard.readline()) == daemon.ALIVE
+        answered = _in_thread(lines.last, {"exit": 0})
+        while (line := json.loads(heard.readline())) == daemon.ALIVE:
+            pass
+        assert line == {"exit": 0}
+    answered.join(10.0)
+    ours.close()
+    theirs.close()
 
 
 def test_a_caller_that_stops_reading_never_holds_up_the_feedback_s_thread():
@@ -95,7 +113,7 @@ def test_a_caller_that_stops_reading_never_holds_up_the_feedback_s_thread():
         said += chunk
     theirs.close()
     # whole feedback lines from the start, at most FEEDBACK_HELD of them, and no answer
-    whole = said.split(b"\n")[:-1]
+    whole = [line for line in said.split(b"\n")[:-1] if json.loads(line) != daemon.ALIVE]
     assert 0 < len(whole) <= daemon.FEEDBACK_HELD
     assert all(json.loads(line) == {"feedback": {"pad": big}} for line in whole)
 
@@ -112,6 +130,7 @@ def test_an_answer_cut_short_is_a_daemon_that_closed_without_one(tmp_path, monke
     def serve() -> None:
         conn, _ = server.accept()
         with conn:
+            conn.sendall(json.dumps(daemon.HELLO).encode() + b"\n")
             conn.makefile("rb").readline()  # the request
             conn.sendall(b'{"feedback": {"phase": 1}}\n{"exit": 0, "rep')
 

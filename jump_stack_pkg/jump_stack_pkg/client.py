@@ -215,6 +215,8 @@ class _SerialActionClient(ActionClient):
 # the action server may be missing from the graph before the goal is given up [s].
 WATCH_PERIOD = 0.25  # [s]
 SERVER_GONE_AFTER = 3.0  # [s]
+# How long a goal request waits for the server's answer [s]; one answered later is cancelled.
+GOAL_ANSWER_WAIT = 10.0  # [s]
 # Verdicts a client remembers, the oldest forgotten first: every one on the topic arrives,
 # a sweep's rows and auto mode's designs too.
 KEPT_VERDICTS = 10000  # [verdicts]
@@ -294,8 +296,9 @@ class StackClient(DesignClient):
         goal_future = self._action.send_goal_async(SimulateJump.Goal(
             design=design, settings=settings, include_trajectory=include_trajectory),
             feedback_callback=callback)
-        if not self.wait(goal_future, 10.0):
-            self.last_failure = "no sim node accepted the goal within 10 s"
+        if not self._answered(goal_future, GOAL_ANSWER_WAIT):
+            self.last_failure = (f"no sim node accepted the goal within "
+                                 f"{GOAL_ANSWER_WAIT:g} s")
             return None
         handle = goal_future.result()
         if not handle.accepted:
@@ -310,6 +313,21 @@ class StackClient(DesignClient):
         if result is not None and callback is not None:
             ended.wait(FEEDBACK_TAIL)
         return result
+
+    def _answered(self, goal_future, timeout_sec: float) -> bool:
+        """Whether a goal request was answered within timeout_sec. One not answered in time
+        is withdrawn: should the server accept it after all (a busy node answers late), the
+        goal is cancelled then, so that nothing runs that nobody waits for."""
+        if self.wait(goal_future, timeout_sec):
+            return True
+
+        def withdraw(future) -> None:
+            handle = future.result() if not future.cancelled() else None
+            if handle is not None and handle.accepted:
+                handle.cancel_goal_async()
+
+        goal_future.add_done_callback(withdraw)
+        return False
 
     def _guarded(self, on_feedback, part):
         """A feedback callback for send_goal_async that hands on_feedback part(message), or
@@ -363,10 +381,16 @@ class StackClient(DesignClient):
         sweep node has left the graph for SERVER_GONE_AFTER (last_failure says which)."""
         self.last_failure = ""
         if not poll_until(self._sweep_client().server_is_ready, 10.0, self.context):
+            self.last_failure = "no sweep node serves the sweep action (waited 10 s)"
             return None
         callback = self._guarded(on_feedback, lambda msg: msg.feedback)
         goal_future = self._sweep.send_goal_async(goal, feedback_callback=callback)
-        if not self.wait(goal_future, 10.0) or not goal_future.result().accepted:
+        if not self._answered(goal_future, GOAL_ANSWER_WAIT):
+            self.last_failure = (f"no sweep node accepted the goal within "
+                                 f"{GOAL_ANSWER_WAIT:g} s")
+            return None
+        if not goal_future.result().accepted:
+            self.last_failure = "the sweep node refused the goal"
             return None
         self.last_sweep_goal = goal_future.result()
         return self._await_result(self.last_sweep_goal, self._sweep, "the sweep node",

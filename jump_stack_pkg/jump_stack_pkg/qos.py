@@ -42,8 +42,14 @@ KEPT_VERDICTS = _reliable(100, DurabilityPolicy.TRANSIENT_LOCAL)
 MAX_REQUESTS_IN_FLIGHT = 1000
 ACTION_REQUESTS = _reliable(MAX_REQUESTS_IN_FLIGHT, DurabilityPolicy.VOLATILE)
 
-# High-rate state streams (JumpState, JointState): the newest sample is what counts.
+# High-rate state streams (JumpState, /clock): the newest sample is what counts.
 SENSOR_STATE = qos_profile_sensor_data
+
+# /joint_states: reliable, as joint_state_broadcaster and joint_state_publisher publish it, so
+# that a subscriber with default QoS (reliable) receives it, and a best-effort one too; with
+# room for a burst of an unpaced run (100 messages: a second of sim time at the default
+# 100 Hz, which an unpaced run publishes within some 30 ms).
+JOINT_STATES = _reliable(100, DurabilityPolicy.VOLATILE)
 
 # Markers of the robot for RViz and Foxglove: reliable, as their displays subscribe by default
 # (a best-effort publisher would match none of them), with room for a burst of an unpaced run.

@@ -6,9 +6,9 @@ two stacks run side by side under two namespaces (`jumpctl up --namespace`, the 
 `namespace`). `/clock` and `/diagnostics` stay absolute, as ROS has them: one clock that
 `use_sim_time` nodes follow, one diagnostics topic that an aggregator reads."""
 
-from jump_stack_pkg.qos import (ACTION_REQUESTS, KEPT_RESULTS, KEPT_TRAJECTORIES, KEPT_VERDICTS,
-                                 LATCHED_DESIGN, MARKERS, PHASE_EVENTS, RELIABLE_EVENTS,
-                                 SENSOR_STATE)
+from jump_stack_pkg.qos import (ACTION_REQUESTS, JOINT_STATES, KEPT_RESULTS, KEPT_TRAJECTORIES,
+                                 KEPT_VERDICTS, LATCHED_DESIGN, MARKERS, PHASE_EVENTS,
+                                 RELIABLE_EVENTS, SENSOR_STATE)
 
 # The service (rclpy's default QoS for services) and the actions.
 DESIGN_SERVICE = "jump/compute_design"  # jump_msgs_defs/srv/ComputeDesign
@@ -26,7 +26,7 @@ PHASE_TOPIC, PHASE_QOS = "jump/phase", PHASE_EVENTS  # msg/JumpState at phase ch
 RESULT_TOPIC, RESULT_QOS = "jump/result", KEPT_RESULTS  # msg/JumpResult
 TRAJECTORY_TOPIC, TRAJECTORY_QOS = "jump/trajectory", KEPT_TRAJECTORIES  # msg/JumpTrajectory
 VERDICT_TOPIC, VERDICT_QOS = "jump/verdict", KEPT_VERDICTS  # msg/JumpVerdict
-JOINT_STATES_TOPIC, JOINT_STATES_QOS = "joint_states", SENSOR_STATE  # sensor_msgs/JointState
+JOINT_STATES_TOPIC, JOINT_STATES_QOS = "joint_states", JOINT_STATES  # sensor_msgs/JointState
 CLOCK_TOPIC, CLOCK_QOS = "/clock", SENSOR_STATE  # rosgraph_msgs/Clock
 DIAGNOSTICS_TOPIC, DIAGNOSTICS_QOS = "/diagnostics", RELIABLE_EVENTS  # diagnostic_msgs
 # The robot of the run under way, as URDF (std_msgs/String), kept for a late subscriber as
@@ -58,7 +58,8 @@ NODE_PARAMETERS: dict[str, dict[str, type]] = {
                      "stroke_time_tolerance": float, "v_stroke_end_tolerance": float,
                      "actuator_force_tolerance": float, "actuator_power_tolerance": float,
                      "result_timeout": float, "expect_every_design": bool},
-    "sweep_node": {"workers": int, "scheduler": str},
+    "sweep_node": {"workers": int, "scheduler": str, "allowed_schedulers": str,
+                   "max_workers": int},
 }
 # Every node has rclpy's own too.
 COMMON_PARAMETERS: dict[str, type] = {"use_sim_time": bool,

@@ -281,9 +281,10 @@ def recorded_sweep(goal, points: list, args) -> list[dict]:
                     raise Refused.of(answer.message)
                 time.sleep(RECORD_TAIL)
         say_recorded(recorder)
-    def point(design_id: str) -> dict:  # a row's id ends in its index in the grid
-        return dataclasses.asdict(points[int(design_id.rsplit("-", 1)[1])])
+    def index(design_id: str) -> int:  # a row's id ends in its index in the grid
+        return int(design_id.rsplit("-", 1)[1])
 
-    return [{"point": point(result.design_id),
+    return [{"index": index(result.design_id),
+             "point": dataclasses.asdict(points[index(result.design_id)]),
              **jump_report(design_convert.design_msg_to_dict(result.design), result, verdict)}
             for result, verdict in zip(answer.results, answer.verdicts)]

@@ -4,6 +4,7 @@ returns its exit status; a refusal (Refused) and a fault (RuntimeError) go up to
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -18,7 +19,7 @@ from jump_sim_pkg.cli.calls import (EXIT_FAILED, EXIT_OK, call_design, design_re
                                     jump_here, recorded_sweep, stack_for_call)
 from jump_sim_pkg.cli.checks import (check_out_file, check_out_folder, check_record, grid_arg,
                                      namespace_of)
-from jump_sim_pkg.cli.output import (LiveLine, design_table, finite_or_none, jump_table,
+from jump_sim_pkg.cli.output import (LiveLine, design_table, jump_table,
                                      progress, summary_line)
 from jump_sim_pkg.core.outcome import LANDING_NAMES
 
@@ -95,8 +96,11 @@ def cmd_jump(args) -> int:
             if args.motor is not None and os.path.isfile(args.motor):  # the daemon's cwd
                 portable["motor"] = os.path.abspath(args.motor)
             # a name that is no namespace has no daemon, and is refused below
-            answer = daemon.call(args.namespace, {"command": "jump", "args": portable},
-                                 on_feedback=line)
+            try:
+                answer = daemon.call(args.namespace, {"command": "jump", "args": portable},
+                                     on_feedback=line)
+            except daemon.DaemonSilent as error:
+                print(f"jumpctl: {error}; finding the stack without it", file=sys.stderr)
         if answer is not None:  # `jumpctl up`'s daemon ran it
             if "refused" in answer:
                 raise Refused.of(answer["refused"])
@@ -135,24 +139,97 @@ def cmd_sweep(args) -> int:
     request = design_request(argparse.Namespace(jump_rate=None, leg_length=1.0, mass_rate=None,
                                                 set=args.set))
     grid, settings, points = _sweep_plan(args, request)
-    workers = args.workers
+    if args.resume and args.record:
+        raise Refused.of("--resume: a sweep through the stack (--record) runs whole")
+    from jump_sim_pkg.cli.sweep_out import SweepOut, sweep_digest
+    out = SweepOut(args.out, args.json, points, sweep_digest(grid, settings, args.json),
+                   args.resume)
+    if out.resumed:
+        print(f"sweep: resuming: {out.resumed} of {len(points)} rows done already, in "
+              f"{out.partial}", file=sys.stderr)
     start = time.perf_counter()
+    failed: list[str] = []  # the write error that stopped the sweep
+    # through the stack, a Ctrl-C cancels the sweep goal (recorded_sweep)
+    with _stop_on_signals(install=not args.record) as stop:
+        if args.record:
+            rows = _recorded_grid(args, grid, points, request, settings, args.workers,
+                                  scheduler)
+            where = "through the stack's sweep node"
+            for row in rows:
+                out.write(row)
+        else:
+            rows, where = _swept_rows(args, points, settings, scheduler, out,
+                                      lambda: stop.is_set() or bool(failed), failed.append)
+    ran = sweep.summary(rows, time.perf_counter() - start)
+    if failed:
+        raise RuntimeError(f"{failed[0]}; the sweep stopped: {out.stopped()}")
+    if len(out.done()) < len(points):
+        print(f"sweep interrupted: {len(out.done())} of {len(points)} rows done; "
+              f"{out.stopped()}", file=sys.stderr)
+        print(summary_line(ran, None, where), file=sys.stderr)
+        # as a shell reports a process a signal ended
+        return 128 + stop.signum if stop.signum else EXIT_FAILED
+    out.finish()
+    resumed = f" (and {out.resumed} resumed)" if out.resumed else ""
+    print(summary_line(ran, args.out, where + resumed), file=sys.stderr)
+    return EXIT_OK if out.all_passed() else EXIT_FAILED
+
+
+def _swept_rows(args, points, settings, scheduler: Optional[str], out, should_stop,
+                on_write_error) -> tuple[list, str]:
+    """The rows of a sweep in this process or on Dask, each written to `out` as it completes
+    (a write error goes to on_write_error, and should_stop then stops the sweep), and where it
+    ran."""
+    from jump_sim_pkg.cli.sweep_out import WriteFailed
+    from jump_sim_pkg.core import sweep
     chosen: list[str] = []  # where the default ran it, and why
-    if args.record:
-        rows = _recorded_grid(args, grid, points, request, settings, workers, scheduler)
-        where = "through the stack's sweep node"
-    else:
-        with progress(len(points), "sweep") as bar:
-            rows = _on_cluster(lambda: sweep.run_sweep(points, settings, workers=workers,
-                                                       scheduler=scheduler,
-                                                       on_row=lambda row: bar.update(1),
-                                                       on_choice=chosen.append),
-                               scheduler)
-        where = chosen[0] if chosen else _where_told(workers, scheduler)
-    wall = time.perf_counter() - start
-    _write_sweep_rows(rows, args)
-    print(summary_line(sweep.summary(rows, wall), args.out, where), file=sys.stderr)
-    return EXIT_OK if all(row["verdict"]["passed"] for row in rows) else EXIT_FAILED
+
+    def on_row(row: dict) -> None:
+        bar.update(1)
+        try:
+            out.write(row)
+        except WriteFailed as error:
+            on_write_error(str(error))
+
+    with progress(len(points), "sweep", initial=out.resumed) as bar:
+        rows = _on_cluster(lambda: sweep.run_sweep(
+            points, settings, workers=args.workers, scheduler=scheduler, on_row=on_row,
+            on_choice=chosen.append, skip=out.done(), should_stop=should_stop), scheduler)
+    return rows, chosen[0] if chosen else _where_told(args.workers, scheduler)
+
+
+class _Stop:
+    """The first Ctrl-C (SIGINT) or SIGTERM a sweep gets, while installed: the sweep stops
+    between rows and keeps every row done; a second one stops at once (KeyboardInterrupt)."""
+
+    def __init__(self) -> None:
+        self.signum = 0
+
+    def is_set(self) -> bool:
+        return self.signum != 0
+
+    def __call__(self, signum, frame) -> None:
+        import signal
+        if self.signum:
+            raise KeyboardInterrupt()
+        self.signum = signum
+        print(f"\njumpctl: {signal.Signals(signum).name}: the sweep stops after the rows "
+              "under way (again: at once)", file=sys.stderr)
+
+
+@contextlib.contextmanager
+def _stop_on_signals(install: bool = True):
+    """A _Stop handling SIGINT and SIGTERM while open (install=False: one never set, the
+    signals left as they are)."""
+    import signal
+    stop = _Stop()
+    old = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)
+           } if install else {}
+    try:
+        yield stop
+    finally:
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
 
 
 def _where_told(workers: Optional[int], scheduler: Optional[str]) -> str:
@@ -227,25 +304,6 @@ def _recorded_grid(args, grid, points, request, settings, workers: Optional[int]
     return recorded_sweep(goal, points, args)
 
 
-def _write_sweep_rows(rows, args) -> None:
-    """Write the rows to --out (or stdout): CSV, or with --json one JSON object per row."""
-    import csv
-    from jump_sim_pkg.core import sweep
-    out = open(args.out, "w", newline="") if args.out else sys.stdout
-    try:
-        if args.json:
-            for row in rows:
-                print(json.dumps(finite_or_none({key: row[key] for key in
-                                                  ("design", "sim", "verdict")})), file=out)
-        else:
-            writer = csv.writer(out)
-            writer.writerow(sweep.header())
-            writer.writerows(sweep.table_row(row) for row in rows)
-    finally:
-        if out is not sys.stdout:
-            out.close()
-
-
 def _on_cluster(work, scheduler: Optional[str]):
     """work(), with a scheduler that cannot be reached or parsed reported in one line."""
     try:
@@ -293,6 +351,47 @@ def cmd_up(args) -> int:
     except ValueError as error:
         raise Refused.of(str(error)) from None
     return run_foreground(args.auto, params, namespace_of(args), args.record)
+
+
+# How long `jumpctl down` waits for a stack's launcher to stop its nodes and end [s]: its
+# nodes get 5 s each to stop (Stack.stop), a recording is finished first.
+DOWN_WAIT = 60.0  # [s]
+
+
+def _running(pid: int) -> bool:
+    """Whether process `pid` runs: it exists and has not ended (a zombie, not yet reaped by
+    its parent, has)."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as stat:
+            return stat.read().rpartition(")")[2].split()[0] != "Z"
+    except (FileNotFoundError, ProcessLookupError):
+        return False
+
+
+def cmd_down(args) -> int:
+    """Stop the stack `jumpctl up` runs in this ROS domain and namespace, through its daemon;
+    returns once its launcher has ended."""
+    from jump_sim_pkg.cli import daemon
+    namespace = namespace_of(args)
+    domain = os.environ.get("ROS_DOMAIN_ID") or "0"
+    try:
+        answer = daemon.call(namespace, {"command": "down"})
+    except daemon.DaemonSilent as error:
+        raise RuntimeError(f"{error}: it cannot be asked to stop") from None
+    if answer is None or "down" not in answer:
+        raise RuntimeError(f"no `jumpctl up` of this user serves ROS domain {domain}, namespace "
+                           f"{namespace}: a stack started by `ros2 launch` or a script stops "
+                           "where it was started (Ctrl-C there)")
+    pid = answer["down"]["pid"]
+    deadline = time.monotonic() + DOWN_WAIT
+    while time.monotonic() < deadline:
+        if not _running(pid):
+            print(f"jump stack in ROS domain {domain}, namespace {namespace} stopped "
+                  f"(jumpctl up, pid {pid})", file=sys.stderr)
+            return EXIT_OK
+        time.sleep(0.1)
+    raise RuntimeError(f"the stack's launcher (jumpctl up, pid {pid}) was asked to stop and "
+                       f"still runs after {DOWN_WAIT:g} s")
 
 
 def cmd_plot(args) -> int:

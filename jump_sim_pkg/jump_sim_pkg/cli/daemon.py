@@ -11,6 +11,7 @@ import contextlib
 import json
 import os
 import queue
+import signal
 import socket
 import socketserver
 import stat
@@ -25,9 +26,16 @@ from jump_design_pkg.errors import Refused
 # How long a client waits to connect to a daemon that has a socket file [s]: a live daemon
 # accepts at once; a stale file (a daemon killed) is refused at once too.
 CONNECT_TIMEOUT = 1.0  # [s]
-# How long a client waits for an answer [s]: the jump's own bound (StackClient.simulate,
-# 600 s) and the verdict's, with room.
-ANSWER_TIMEOUT = 660.0  # [s]
+# A daemon greets each connection first, and its caller sends the request only then: a daemon
+# stopped (SIGSTOP) still has its connections accepted by the kernel, and says nothing. Its
+# caller gives up on the greeting after this long [s], having sent nothing (so the daemon, if
+# it resumes, runs nothing), and finds the stack itself.
+HELLO_TIMEOUT = 10.0  # [s]
+# While a call runs the daemon writes a line at least this often [s] (an "alive" line when
+# there is no feedback), and its caller gives up after SILENCE_TIMEOUT without one: a daemon
+# stopped mid-call is said so of, not waited on for the jump's own bound (600 s).
+HEARTBEAT = 2.0  # [s]
+SILENCE_TIMEOUT = 30.0  # [s]
 REQUEST_TIMEOUT = 5.0  # [s] the daemon waits this long for a connection's request line
 # A write to a caller that has stopped reading gives up after this long [s]; the caller, if
 # it reads again, finds its answer missing (a line cut short counts as none) and says so.
@@ -77,9 +85,16 @@ def _same_user(conn: socket.socket) -> bool:
     return uid == os.getuid()
 
 
+class DaemonSilent(RuntimeError):
+    """A daemon's socket accepts, but the daemon does not greet: it is stopped or stuck. The
+    request was not sent."""
+
+
 def call(namespace: str, request: dict, on_feedback=None) -> Optional[dict]:
     """The daemon's answer to `request`, or None where no daemon of this user answers for this
-    stack (no socket, a stale one, a path too long, a folder not private). A jump's feedback
+    stack (no socket, a stale one, a path too long, a folder not private). DaemonSilent where
+    one holds the socket but does not greet within HELLO_TIMEOUT (nothing was sent);
+    RuntimeError where it goes silent for SILENCE_TIMEOUT after the request. A jump's feedback
     comes first, a {"feedback": state} line each, for on_feedback(state) if given (an
     OSError of its own would be reported as the daemon's; jumpctl's LiveLine raises none)."""
     path = socket_path(namespace)
@@ -95,27 +110,49 @@ def call(namespace: str, request: dict, on_feedback=None) -> Optional[dict]:
     except OSError:  # none there, a stale file, a timeout, a path too long for AF_UNIX
         conn.close()
         return None
-    with conn:
-        conn.settimeout(ANSWER_TIMEOUT)
+    with conn, conn.makefile("rb") as answer:
+        conn.settimeout(HELLO_TIMEOUT)
+        try:
+            hello = _line(answer.readline())
+        except OSError:
+            hello = None
+        if hello != HELLO:
+            raise DaemonSilent(f"the stack's jumpctl daemon ({path}) did not answer within "
+                               f"{HELLO_TIMEOUT:g} s (is its `jumpctl up` stopped?)")
+        conn.settimeout(SILENCE_TIMEOUT)
         try:
             conn.sendall(json.dumps(request).encode() + b"\n")
-            with conn.makefile("rb") as answer:
-                while True:
-                    line = answer.readline()
-                    try:  # a line cut short (the daemon gave up on writing it) is none
-                        news = json.loads(line) if line.endswith(b"\n") else None
-                    except ValueError:
-                        news = None
-                    if not (isinstance(news, dict) and "feedback" in news):
-                        break
+            while True:
+                news = _line(answer.readline())
+                if isinstance(news, dict) and "feedback" in news:
                     if on_feedback is not None:
                         on_feedback(news["feedback"])
+                elif news != ALIVE:
+                    break
+        except TimeoutError:
+            raise RuntimeError(f"the stack's jumpctl daemon ({path}) went silent for "
+                               f"{SILENCE_TIMEOUT:g} s during the call (is its `jumpctl up` "
+                               "stopped?); what it was asked may still run on the stack") \
+                from None
         except OSError as error:
             raise RuntimeError(f"the stack's jumpctl daemon ({path}): {error}") from None
     if not isinstance(news, dict):
         raise RuntimeError(f"the stack's jumpctl daemon ({path}) closed the connection "
                            "without an answer")
     return news
+
+
+HELLO = {"hello": "jumpctl daemon"}  # a daemon's first line on every connection
+ALIVE = {"alive": True}  # a daemon's line while a call runs without feedback
+
+
+def _line(line: bytes):
+    """A JSON line's value; None for a line cut short (the daemon gave up on writing it) or not
+    JSON."""
+    try:
+        return json.loads(line) if line.endswith(b"\n") else None
+    except ValueError:
+        return None
 
 
 class _Lines:
@@ -151,7 +188,13 @@ class _Lines:
 
     def _write(self) -> None:
         gone = False
-        while (news := self._queue.get()) is not None:
+        while True:
+            try:
+                news = self._queue.get(timeout=HEARTBEAT)
+            except queue.Empty:
+                news = ALIVE  # the caller knows the daemon runs
+            if news is None:
+                break
             if "feedback" in news:
                 with self._lock:
                     self._held -= 1
@@ -190,8 +233,11 @@ class Daemon:
             return f"its client did not see the stack within {READY_TIMEOUT:g} s"
         try:
             if os.path.exists(self.path):
-                if call(self._namespace, {"command": "ping"}) is not None:
-                    return f"another daemon answers on {self.path}"
+                try:
+                    if call(self._namespace, {"command": "ping"}) is not None:
+                        return f"another daemon answers on {self.path}"
+                except RuntimeError as error:  # one that holds it stopped: it is not ours
+                    return str(error)
                 os.unlink(self.path)  # left by a daemon that was killed
             daemon = self
 
@@ -201,6 +247,7 @@ class Daemon:
                         return
                     self.connection.settimeout(REQUEST_TIMEOUT)
                     try:
+                        self.wfile.write(json.dumps(HELLO).encode() + b"\n")
                         request = json.loads(self.rfile.readline())
                     except (OSError, ValueError):
                         return
@@ -216,6 +263,8 @@ class Daemon:
                         answer = {"error": f"jumpctl daemon: {type(error).__name__}: {error}"}
                     finally:  # the writer ends, whatever answer() did
                         lines.last(answer)
+                    if "down" in answer:  # answered first: then the launcher stops, as on
+                        os.kill(os.getpid(), signal.SIGTERM)  # a SIGTERM from anyone
 
             class Server(socketserver.ThreadingUnixStreamServer):
                 daemon_threads = True  # close() does not wait for a caller's connection
@@ -239,6 +288,8 @@ class Daemon:
         from jump_sim_pkg.cli.calls import jump_args_of, run_jump_call
         if request.get("command") == "ping":
             return {"pong": True}
+        if request.get("command") == "down":  # `jumpctl down`: this stack stops
+            return {"down": {"pid": os.getpid()}}
         if request.get("command") != "jump":
             return {"error": f"jumpctl daemon: unknown command {request.get('command')!r}"}
         if not isinstance(request.get("args"), dict):

@@ -7,17 +7,19 @@
                  [--render FILE.png|gif|mp4 [--slow-motion S]] [--record BAG]
                  [--trajectory FILE.csv] [--json] [--namespace NS]
   jumpctl sweep  --jump-rate V --leg-length V [--mass-rate V] [--workers N] [--out FILE.csv]
-                 [--record BAG] [--namespace NS]
+                 [--resume] [--record BAG] [--namespace NS]
   jumpctl sweep  --figure 5|8 [--out DIR]
   jumpctl up     [--auto] [--param NODE:NAME=VALUE] [--params-file FILE.yaml] [--record BAG]
                  [--namespace NS]
+  jumpctl down   [--namespace NS]
   jumpctl plot   [--out DIR]
 
-`design` and `export` answer from the design library in this process (`design --service`: from
-the design node); `sweep` runs the sweep library (here or on a local Dask cluster, or --scheduler). `jump`
-talks to the running stack over ROS 2; where none answers within a few seconds it starts the
-nodes it needs for the one call. Exit status: 0 success (jump: the verdict passed), 1 the
-verdict failed, 2 the input was refused.
+`design` and `export` answer from the design library in this process (`design --service`:
+from the design node); `sweep` runs the sweep library (here or on a local Dask cluster, or
+--scheduler). `jump` talks to the running stack over ROS 2; where none answers within a few
+seconds it starts the nodes it needs for the one call. `down` stops the stack a `jumpctl up`
+runs elsewhere. Exit status: 0 success (jump: the verdict passed), 1 the verdict failed, 2 the
+input was refused.
 """
 
 from __future__ import annotations
@@ -29,7 +31,8 @@ from jump_design_pkg.errors import Refused
 from jump_design_pkg.quantities import CONSTANT_FIELDS, SIZINGS
 from jump_sim_pkg.cli.calls import EXIT_FAILED, EXIT_OK, EXIT_REFUSED
 from jump_sim_pkg.cli.checks import number, ratio
-from jump_sim_pkg.cli.commands import cmd_design, cmd_export, cmd_jump, cmd_plot, cmd_sweep, cmd_up
+from jump_sim_pkg.cli.commands import (cmd_design, cmd_down, cmd_export, cmd_jump, cmd_plot,
+                                      cmd_sweep, cmd_up)
 from jump_sim_pkg.core.outcome import LANDING_NAMES
 
 
@@ -157,7 +160,11 @@ def _add_sweep_parser(sub) -> None:
                    help="an existing Dask scheduler, e.g. tcp://host:8786")
     p.add_argument("--out", metavar="FILE.csv",
                    help="write the table here, FILE.csv (with --json: FILE.jsonl; with "
-                        "--figure: the folder of the PNG)")
+                        "--figure: the folder of the PNG). Rows go into FILE.csv.partial as "
+                        "they complete; FILE.csv is replaced whole once every row is done")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the interrupted sweep whose rows FILE.csv.partial holds "
+                        "(the same grid and settings): only the rows it lacks are run")
     p.add_argument("--json", action="store_true",
                    help="one JSON object per row, as `jumpctl jump --json` prints")
     p.add_argument("--figure", type=int, choices=[5, 8], default=None,
@@ -186,6 +193,14 @@ def _add_up_parser(sub) -> None:
     p.set_defaults(func=cmd_up)
 
 
+def _add_down_parser(sub) -> None:
+    """Add `jumpctl down`: stop the stack a `jumpctl up` runs elsewhere."""
+    p = sub.add_parser("down", help="stop the stack `jumpctl up` runs (another terminal, a "
+                                    "background job) in this ROS domain and namespace")
+    namespace_arg(p)
+    p.set_defaults(func=cmd_down)
+
+
 def _add_plot_parser(sub) -> None:
     """Add `jumpctl plot`: the paper's figures from the design library, and the motors'."""
     p = sub.add_parser("plot", help="PNGs of the paper's figures 4, 6, 7 and 8 (the design "
@@ -201,7 +216,8 @@ def build_parser() -> argparse.ArgumentParser:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
     for add_parser in (_add_design_parser, _add_export_parser, _add_jump_parser,
-                       _add_sweep_parser, _add_up_parser, _add_plot_parser):
+                       _add_sweep_parser, _add_up_parser, _add_down_parser,
+                       _add_plot_parser):
         add_parser(sub)
     return parser
 

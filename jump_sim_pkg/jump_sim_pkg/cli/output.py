@@ -139,10 +139,10 @@ def finite_or_none(value):
     return value
 
 
-def progress(total: int, label: str):
+def progress(total: int, label: str, initial: int = 0):
     from tqdm import tqdm
     return tqdm(total=total, desc=label, unit="design", file=sys.stderr, mininterval=0.5,
-                dynamic_ncols=True)
+                dynamic_ncols=True, initial=initial)
 
 
 def _percent(fraction: float) -> str:

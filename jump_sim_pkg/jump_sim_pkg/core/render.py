@@ -21,7 +21,8 @@ from PIL import Image, ImageDraw, ImageFont  # noqa: E402 (matplotlib's own depe
 from jump_sim_pkg.core.outcome import LANDING_NAMES, Sample  # noqa: E402
 from jump_sim_pkg.core.jump import JumpOutcome, SimConfig, run_jump  # noqa: E402
 from jump_sim_pkg.core.simulation import JumpSimulation  # noqa: E402
-from jump_sim_pkg.core.robot import BODY_HALF_SIZE, RobotSpec  # noqa: E402
+from jump_sim_pkg.core.geometry import BODY_HALF_SIZE  # noqa: E402
+from jump_sim_pkg.core.robot import RobotSpec  # noqa: E402
 
 SUFFIXES = (".png", ".gif", ".mp4")  # filmstrip and plot; videos
 FRAME_WIDTH, FRAME_HEIGHT = 240, 400  # [px] a filmstrip frame

@@ -24,6 +24,8 @@ import math
 import mujoco
 
 from jump_design_pkg.motor import stroke_time
+from jump_sim_pkg.core.geometry import (BODY_BOX, BODY_HALF_SIZE, FOOT_RADIUS, drawn_column_radius,
+                                        principal_inertias)
 
 # Impedance of every soft constraint (solimp d0 = dwidth): MuJoCo's force-to-stiffness factor.
 CONSTRAINT_IMPEDANCE = 0.99  # [-]
@@ -31,19 +33,6 @@ CONSTRAINT_IMPEDANCE = 0.99  # [-]
 # steps are too coarse for its stiffness (MuJoCo softens it to 2 steps' time constant) and
 # the leg must not sink under the load while it is held.
 HOLD_IMPEDANCE = [0.9999, 0.9999, 0.001, 0.5, 2.0]  # [-]
-# Radius of the foot sphere and size of the drawn body, in leg lengths (geometry only).
-FOOT_RADIUS = 0.02  # [l]
-BODY_HALF_SIZE = 0.08  # [l]
-# The column is drawn at least this thick, to be seen in a filmstrip frame (geometry only).
-COLUMN_DRAWN_RADIUS = 0.025  # [l]
-
-
-def drawn_column_radius(leg_radius: float, leg_length: float) -> float:
-    """The column's radius as drawn (the sim's model, the markers): its own, or at least
-    COLUMN_DRAWN_RADIUS leg lengths [in the unit of both]."""
-    return max(leg_radius, COLUMN_DRAWN_RADIUS * leg_length)
-
-
 @dataclasses.dataclass(frozen=True)
 class RobotSpec:
     """The physical robot to simulate, SI units (from a design)."""
@@ -373,8 +362,12 @@ def build_spec(robot: RobotSpec, force_scale: float, timestep: float,
     spec.modelname = "two_mass_jumper"
     _set_options(spec, timestep, gravity)
     _add_surroundings(spec.worldbody, length, ground_solref, contact.solimp)
-    leg = _add_leg(spec.worldbody, r, length, ground_solref, contact.solimp)
-    _add_body(leg, r, length, stop_solref)
+    inertia_unit = units.mass * units.length ** 2  # [kg m^2]
+    inertias = {part: [i / inertia_unit for i in values] for part, values in
+                principal_inertias(robot.leg_mass, robot.body_mass, robot.leg_length,
+                                   robot.leg_diameter).items()}
+    leg = _add_leg(spec.worldbody, r, length, ground_solref, contact.solimp, inertias["leg"])
+    _add_body(leg, r, length, stop_solref, inertias["body"])
     _add_controls(spec, r, damping_ratio, stop_solref)
     return spec
 
@@ -413,16 +406,17 @@ def _add_surroundings(world: mujoco.MjsBody, length: float, ground_solref: list[
 
 
 def _add_leg(world: mujoco.MjsBody, r: ScaledRobot, length: float, ground_solref: list[float],
-             ground_solimp: list[float]) -> mujoco.MjsBody:
-    """The leg on its vertical slide `leg_z`: its mass, the foot that touches the ground (the
-    contact's solref and solimp) and the drawn column; `length` is the leg's [units]."""
+             ground_solimp: list[float], inertia: list[float]) -> mujoco.MjsBody:
+    """The leg on its vertical slide `leg_z`: its mass and principal inertias [units], the
+    foot that touches the ground (the contact's solref and solimp) and the drawn column;
+    `length` is the leg's [units]."""
     m_l = r.leg_mass
     foot = FOOT_RADIUS * length
     leg = world.add_body(name="leg", pos=[0.0, 0.0, 0.0])
     leg.explicitinertial = True
     leg.mass = m_l
     leg.ipos = [0.0, 0.0, 0.5 * length]
-    leg.inertia = [m_l * length ** 2 / 12.0] * 3  # never used: slide joints only
+    leg.inertia = inertia
     leg.add_joint(name="leg_z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0])
     leg.add_geom(name="foot", type=mujoco.mjtGeom.mjGEOM_SPHERE,
                  size=[foot, 0.0, 0.0], pos=[0.0, 0.0, foot], condim=1,
@@ -435,22 +429,23 @@ def _add_leg(world: mujoco.MjsBody, r: ScaledRobot, length: float, ground_solref
 
 
 def _add_body(leg: mujoco.MjsBody, r: ScaledRobot, length: float,
-              stop_solref: list[float]) -> None:
-    """The body on top of the leg, on the prismatic joint `stroke` whose limits are the end
-    stops (stop_solref); `length` is the leg's [units]."""
+              stop_solref: list[float], inertia: list[float]) -> None:
+    """The body on top of the leg (its mass and principal inertias [units]), on the prismatic
+    joint `stroke` whose limits are the end stops (stop_solref); `length` is the leg's
+    [units]."""
     m_b = r.body_mass
     box = BODY_HALF_SIZE * length
     body = leg.add_body(name="body", pos=[0.0, 0.0, length + box])
     body.explicitinertial = True
     body.ipos = [0.0, 0.0, 0.0]  # set, so that an MJCF export writes the body's inertial
     body.mass = m_b
-    body.inertia = [m_b * length ** 2 / 12.0] * 3  # never used: slide joints only
+    body.inertia = inertia
     body.add_joint(name="stroke", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0],
                    range=[0.0, r.stroke], limited=mujoco.mjtLimited.mjLIMITED_TRUE,
                    armature=r.armature,
                    solref_limit=stop_solref, solimp_limit=solimp_of(CONSTRAINT_IMPEDANCE))
     body.add_geom(name="body_box", type=mujoco.mjtGeom.mjGEOM_BOX,
-                  size=[1.5 * box, 1.5 * box, box],
+                  size=[half * box for half in BODY_BOX],
                   contype=0, conaffinity=0, rgba=[0.85, 0.35, 0.2, 1])
 
 

@@ -14,18 +14,18 @@ in input order whatever order they finish in; a worker lost mid-sweep costs noth
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import itertools
 import math
 import os
 import time
-from typing import Callable, Iterable, Optional, Sequence
+from typing import Callable, Collection, Iterable, Optional, Sequence
 
 from jump_design_pkg.drive import RATIO_RANGE, drive_of
 from jump_design_pkg.errors import Refused
 from jump_design_pkg import model, quantities
 from jump_design_pkg.motor import Motor, check_motor
+from jump_sim_pkg.core.dask_cluster import MAX_WORKERS, dask_client
 from jump_sim_pkg.core.jump import SimConfig, Status, run_jump
 from jump_sim_pkg.core.report import sim_report
 from jump_sim_pkg.core.robot import RobotSpec
@@ -39,9 +39,6 @@ MAX_ROWS = 100_000  # [-]
 # about TASKS_PER_WORKER tasks for each worker, within [1, MAX_BATCH] designs each.
 TASKS_PER_WORKER = 8  # [-]
 MAX_BATCH = 32  # [designs]
-# Most local workers a sweep starts: each is a process of its own (a cluster of your own,
-# --scheduler, for more).
-MAX_WORKERS = 64  # [-]
 # How the default (no workers, no scheduler) chooses: it runs the first PROBE_ROWS rows in
 # this process, timing them, and goes on here unless a local cluster, started now, would
 # finish the rest sooner: LOCAL_CLUSTER_START (the cluster up and its workers' imports to their
@@ -219,10 +216,10 @@ def _unsimulated_row(index: int, point: DesignPoint, design_id: str, status: int
             "verdict": {"passed": False, "missing": missing, "reason": f"FAIL: {reason}"}}
 
 
-def run_batch(points: Sequence[DesignPoint], first_index: int,
+def run_batch(points: Sequence[DesignPoint], indices: Sequence[int],
               settings: SweepSettings) -> list[dict]:
-    """Rows first_index, first_index + 1, ... of a sweep; a Dask task."""
-    return [run_point(point, settings, first_index + i) for i, point in enumerate(points)]
+    """The rows of a sweep's points, each with its index in the sweep; a Dask task."""
+    return [run_point(point, settings, index) for point, index in zip(points, indices)]
 
 
 def batch_size(rows: int, workers: int) -> int:
@@ -237,7 +234,8 @@ def run_sweep(points: Sequence[DesignPoint], settings: SweepSettings = SweepSett
               workers: Optional[int] = None, scheduler: Optional[str] = None,
               on_row: Optional[OnRow] = None,
               should_stop: Optional[Callable[[], bool]] = None,
-              on_choice: Optional[Callable[[str], None]] = None) -> list[Optional[dict]]:
+              on_choice: Optional[Callable[[str], None]] = None,
+              skip: Collection[int] = ()) -> list[Optional[dict]]:
     """Every point's row, in input order.
 
     workers=1 without a scheduler runs here, one after the other; a scheduler (an address,
@@ -247,31 +245,33 @@ def run_sweep(points: Sequence[DesignPoint], settings: SweepSettings = SweepSett
     on_choice, if given, gets one line saying which and why. Rows are the same wherever they
     ran. on_row gets each row as it completes (in completion order). should_stop is asked
     between rows: once it answers True, nothing more is started, pending work is cancelled
-    and the rows not done are None.
+    and the rows not done are None. The points whose indices are in `skip` (rows a resumed
+    sweep has already) are not run: their rows are None.
     """
     settings.check()
     if settings.motor is None and any(point.ratio != 0.0 for point in points):
         raise Refused("ratio", "needs a motor: the ideal actuator has no transmission")
     rows: list[Optional[dict]] = [None] * len(points)
-    if not points:
+    skipped = set(skip)
+    todo = [index for index in range(len(points)) if index not in skipped]
+    if not todo:
         return rows
-    done = 0
     if scheduler is None and workers is None:
         started = time.perf_counter()
-        done = _run_here(points, settings, rows, on_row, should_stop,
-                         min(PROBE_ROWS, len(points)))
-        if done < min(PROBE_ROWS, len(points)) or (should_stop is not None and should_stop()):
+        probe = todo[:PROBE_ROWS]
+        if (not _run_here(points, settings, rows, on_row, should_stop, probe)
+                or (should_stop is not None and should_stop())):
             return rows  # stopped: nothing more is started
-        workers, why = choose_where(len(points) - done,
-                                    (time.perf_counter() - started) / max(done, 1),
+        todo = todo[len(probe):]
+        workers, why = choose_where(len(todo), (time.perf_counter() - started) / len(probe),
                                     len(os.sched_getaffinity(0)) or 1)
         if on_choice is not None:
             on_choice(why)
-    if scheduler is None and workers == 1:
-        _run_here(points, settings, rows, on_row, should_stop, len(points), done)
+    if not todo or (scheduler is None and workers == 1):
+        _run_here(points, settings, rows, on_row, should_stop, todo)
         return rows
-    with _dask_client(workers, scheduler) as client:
-        _run_on_dask(client, points, settings, rows, on_row, should_stop, done)
+    with dask_client(workers, scheduler) as client:
+        _run_on_dask(client, points, settings, rows, on_row, should_stop, todo)
     return rows
 
 
@@ -294,59 +294,40 @@ def choose_where(rows_left: int, seconds_per_row: float, cores: int) -> tuple[in
 
 def _run_here(points: Sequence[DesignPoint], settings: SweepSettings,
               rows: list[Optional[dict]], on_row: Optional[OnRow],
-              should_stop: Optional[Callable[[], bool]], end: int, start: int = 0) -> int:
-    """Rows start..end-1 in this process, one after the other; the index after the last done
-    (less than end where should_stop stopped it)."""
-    for index in range(start, end):
+              should_stop: Optional[Callable[[], bool]], todo: Sequence[int]) -> bool:
+    """The rows of indices `todo` in this process, one after the other; False where
+    should_stop stopped it first."""
+    for index in todo:
         if should_stop is not None and should_stop():
-            return index
+            return False
         rows[index] = run_point(points[index], settings, index)
         if on_row is not None:
             on_row(rows[index])
-    return end
-
-
-@contextlib.contextmanager
-def _dask_client(workers: Optional[int], scheduler: Optional[str]):
-    """A distributed Client: of the scheduler given, or of a local cluster made for the sweep."""
-    from distributed import Client, LocalCluster
-    if scheduler is not None:
-        with Client(scheduler, timeout="10s") as client:
-            yield client
-        return
-    n = workers or len(os.sched_getaffinity(0)) or 1
-    if n > MAX_WORKERS:
-        raise Refused("workers", f"{n}; at most {MAX_WORKERS} local workers")
-    # Processes, one thread each: MuJoCo's steps hold the GIL between C calls, so threads of
-    # one process would take turns. No dashboard: nobody is asked to open it.
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
-        yield client
+    return True
 
 
 def _run_on_dask(client, points: Sequence[DesignPoint], settings: SweepSettings,
                  rows: list[Optional[dict]], on_row: Optional[OnRow],
-                 should_stop: Optional[Callable[[], bool]], done: int = 0) -> None:
-    """Rows done.. of the sweep on the client's cluster, in batches."""
+                 should_stop: Optional[Callable[[], bool]], todo: Sequence[int]) -> None:
+    """The rows of indices `todo` on the client's cluster, in batches."""
     from distributed import as_completed
     workers = max(1, len(client.scheduler_info(n_workers=-1).get("workers", {})))
-    size = batch_size(len(points) - done, workers)
+    size = batch_size(len(todo), workers)
     settings_future = client.scatter(settings, broadcast=True)
-    starts = range(done, len(points), size)
-    futures = [client.submit(run_batch, list(points[start:start + size]), start,
-                             settings_future, pure=False) for start in starts]
-    first = {future.key: start for future, start in zip(futures, starts)}
+    batches = [list(todo[start:start + size]) for start in range(0, len(todo), size)]
+    futures = [client.submit(run_batch, [points[i] for i in batch], batch, settings_future,
+                             pure=False) for batch in batches]
+    indices_of = {future.key: batch for future, batch in zip(futures, batches)}
     completed = as_completed(futures)
     try:
         for future in completed:
             try:
                 batch = future.result()
             except Exception as error:  # noqa: BLE001 - a lost task is rows with a reason
-                start = first[future.key]
                 reason = f"not simulated: the sweep's task failed: {type(error).__name__}: {error}"
-                batch = [_unsimulated_row(start + i, point, f"{settings.id_prefix}{start + i}",
+                batch = [_unsimulated_row(i, points[i], f"{settings.id_prefix}{i}",
                                           ERROR_STATUS, reason, reason, missing=True)
-                         for i, point in enumerate(points[start:start + size])]
+                         for i in indices_of[future.key]]
             for row in batch:
                 if rows[row["index"]] is None:  # each row once, whoever ran its batch
                     rows[row["index"]] = row
@@ -441,7 +422,10 @@ def _columns() -> tuple[Column, ...]:
                Column("wall_time", "s", "sim", "wall_time"),
                Column("design_id", "", "design", "design_id"),
                Column("reason", "", "verdict", "reason")]
-    return tuple(inputs + design + checked + loads + motor + outcome)
+    # a row's index in the grid first: a table written as rows complete (jumpctl sweep's
+    # partial file) has them in completion order
+    return tuple([Column("index", "", "row", "index")]
+                 + inputs + design + checked + loads + motor + outcome)
 
 
 COLUMNS = _columns()
@@ -456,7 +440,8 @@ def table_row(row: dict) -> list:
     """A row's CSV cells; the status by name, empty where the row has no such figure."""
     cells = []
     for c in COLUMNS:
-        section = (row["design"].get("motor") or {}) if c.section == "motor" else row[c.section]
+        section = (row if c.section == "row" else (row["design"].get("motor") or {})
+                   if c.section == "motor" else row[c.section])
         value = section.get(c.key, "")
         if c.key == "status":
             value = Status(value).name if value != ERROR_STATUS else "ERROR"

@@ -10,7 +10,8 @@ from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from jump_sim_pkg.core.outcome import Sample
-from jump_sim_pkg.core.robot import BODY_HALF_SIZE, RobotSpec, drawn_column_radius
+from jump_sim_pkg.core.geometry import BODY_HALF_SIZE, drawn_column_radius
+from jump_sim_pkg.core.robot import RobotSpec
 
 FRAME = "world"
 NAMESPACE = "jump_robot"

@@ -42,6 +42,31 @@ TOPICS = (
 )
 
 
+# What metadata.yaml names as the bag's distro: the one the stack's messages and QoS are of
+# (rosbags writes its own name there).
+ROS_DISTRO = "jazzy"
+
+
+def offered_qos(profile):
+    """A publisher's QoS (rclpy's QoSProfile) as rosbag2 keeps it in metadata.yaml (the
+    rosbags type; the enums are rmw's in both), so that `ros2 bag play` offers what the
+    stack's publishers offered: transient local where they keep history, reliable or not."""
+    from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness,
+                                    QosReliability, QosTime)
+
+    def time_of(duration) -> QosTime:
+        sec, nsec = divmod(duration.nanoseconds, 1_000_000_000)
+        return QosTime(sec=sec, nsec=nsec)
+
+    return Qos(history=QosHistory(int(profile.history)), depth=profile.depth,
+               reliability=QosReliability(int(profile.reliability)),
+               durability=QosDurability(int(profile.durability)),
+               deadline=time_of(profile.deadline), lifespan=time_of(profile.lifespan),
+               liveliness=QosLiveliness(int(profile.liveliness)),
+               liveliness_lease_duration=time_of(profile.liveliness_lease_duration),
+               avoid_ros_namespace_conventions=profile.avoid_ros_namespace_conventions)
+
+
 def type_name(msg_type) -> str:
     """The ROS 2 name of a message class, `pkg/msg/Name`."""
     return f"{msg_type.__module__.split('.')[0]}/msg/{msg_type.__name__}"
@@ -104,8 +129,9 @@ class Recorder:
         self._subscriptions = []
         for relative, msg_type, qos in TOPICS:
             topic = node.resolve_topic_name(relative)  # as in the graph: /NS/jump/..., /clock
-            connection = self._writer.add_connection(topic, type_name(msg_type), typestore=store,
-                                                     serialization_format="cdr")
+            connection = self._writer.add_connection(
+                topic, type_name(msg_type), typestore=store, serialization_format="cdr",
+                offered_qos_profiles=[offered_qos(qos)])
             self._subscriptions.append(node.create_subscription(
                 msg_type, topic, functools.partial(self._write, connection), qos, raw=True))
             self.counts[topic] = 0
@@ -173,6 +199,17 @@ class Recorder:
             if self._writer is not None:
                 self._writer.close()
                 self._writer = None
+                self._name_the_distro()
+
+    def _name_the_distro(self) -> None:
+        """metadata.yaml's ros_distro: the stack's, where rosbags writes its own name."""
+        metadata = self.folder / "metadata.yaml"
+        text = metadata.read_text(encoding="utf-8")
+        named = text.replace("ros_distro: rosbags\n", f"ros_distro: {ROS_DISTRO}\n", 1)
+        if named != text:
+            temporary = metadata.with_name("metadata.yaml.tmp")
+            temporary.write_text(named, encoding="utf-8")
+            os.replace(temporary, metadata)
 
     def __enter__(self) -> "Recorder":
         return self

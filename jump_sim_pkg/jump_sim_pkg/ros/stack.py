@@ -14,6 +14,7 @@ import sys
 import time
 from typing import Optional
 
+from jump_design_pkg.plain_yaml import load_plain_yaml
 from jump_stack_pkg.client import full_names, full_namespace
 from jump_stack_pkg.runtime import PARENT_PID_ENV, hold_stop_signals, release_stop_signals
 from jump_sim_pkg.core.outcome import LANDING_NAMES
@@ -136,19 +137,26 @@ def _typed(option: str, node: str, name: str, text: str):
     return value
 
 
+# The stack's nodes have some thirty parameters in all: a file beyond this is not one of theirs,
+# and is refused before it is parsed.
+PARAMS_FILE_MAX_BYTES = 256 * 1024  # [B]
+
+
 def load_params_file(path: str) -> dict[str, dict]:
     """A ROS 2 parameters YAML file (what `ros2 launch jump_sim_pkg jump_stack.launch.py
     params_file:=FILE` and `--ros-args --params-file FILE` take) as {node: {name: value}}:
     top-level keys are node names or `/**` (every node), each with `ros__parameters`. Checked
     as --param items are, before anything starts; ValueError names the file, the node, the
     parameter and the reason."""
-    import yaml  # rclpy's own dependency
-
     try:
         with open(path, encoding="utf-8") as stream:
-            document = yaml.safe_load(stream)
-    except (OSError, yaml.YAMLError) as error:
+            text = stream.read(PARAMS_FILE_MAX_BYTES + 1)
+    except (OSError, UnicodeDecodeError) as error:
         raise ValueError(f"--params-file {path}: {error}") from None
+    if len(text) > PARAMS_FILE_MAX_BYTES:
+        raise ValueError(f"--params-file {path}: larger than {PARAMS_FILE_MAX_BYTES} bytes; "
+                         "a parameters file of this stack is a few hundred")
+    document = load_plain_yaml(text, f"--params-file {path}", "a ROS 2 parameters file")
     if not isinstance(document, dict):
         raise ValueError(f"--params-file {path}: expected NODE: {{ros__parameters: ...}}")
     params: dict[str, dict] = {}
@@ -227,6 +235,11 @@ def probe_seconds() -> float:
         return DISCOVERY_PROBE
 
 
+# Once a probe has found one node of a stack, how much longer it looks for the others [s]:
+# discovery finds a graph's nodes one after another, within about a second here.
+NAMES_SETTLE = 3.0  # [s]
+
+
 def running_stack_nodes(timeout_sec: Optional[float] = None, namespace: str = "") -> list[str]:
     """The stack's nodes that this ROS domain already has in `namespace`: by name in the
     graph, or by the service or action each serves there (endpoints can be discovered before
@@ -243,8 +256,10 @@ def running_stack_nodes(timeout_sec: Optional[float] = None, namespace: str = ""
             seen = set(probe.nodes_seen(NODES))
             seen |= {node for name, node in served_by.items()
                      if probe.node.count_services(name) > 0}  # servers, not clients
-            if seen or time.monotonic() >= deadline:
+            if seen == set(NODES) or time.monotonic() >= deadline:
                 return sorted(seen)
+            if seen:  # a stack is there: the rest of its nodes are found soon after
+                deadline = min(deadline, time.monotonic() + NAMES_SETTLE)
             time.sleep(0.05)
 
 

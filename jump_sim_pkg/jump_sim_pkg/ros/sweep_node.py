@@ -4,6 +4,7 @@ sweep library (jump_sim_pkg.core.sweep), on Dask or in this process."""
 from __future__ import annotations
 
 import dataclasses
+import os
 import threading
 import time
 from typing import Optional
@@ -57,6 +58,17 @@ class SweepNode(Node):
         self.declare_parameter("scheduler", "", ParameterDescriptor(
             description="address of an existing Dask scheduler (tcp://host:8786) for goals "
                         "that name none; empty = a local cluster per goal"))
+        # Dask's protocol carries pickles: a scheduler is code this node runs, so a peer on
+        # the ROS graph may only pick one the node's operator allowed.
+        self.declare_parameter("allowed_schedulers", "", ParameterDescriptor(
+            description="comma-separated Dask scheduler addresses a goal's `scheduler` field "
+                        "may name, besides the `scheduler` parameter's; empty = none (a goal "
+                        "naming one is refused)"))
+        self.declare_parameter("max_workers", min(os.cpu_count() or 1, sweep.MAX_WORKERS),
+                               ParameterDescriptor(
+            description="most local Dask workers a goal (or the workers parameter) may ask "
+                        "for; default: this machine's cores (each worker holds some 200 MB)",
+            integer_range=[IntegerRange(from_value=1, to_value=sweep.MAX_WORKERS)]))
         self._design_pub = self.create_publisher(DesignMsg, DESIGN_TOPIC, DESIGN_QOS)
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RESULT_QOS)
         self._one_at_a_time = threading.Lock()
@@ -113,12 +125,32 @@ class SweepNode(Node):
             id_prefix=id_prefix, sizing=sizing,
             motor=motor_from_msg(goal.motor) if goal.use_motor else None)
         settings.check()
+        return points, settings, self._workers(goal), self._scheduler(goal)
+
+    def _workers(self, goal: SimulateSweep.Goal) -> Optional[int]:
+        """The local workers a goal gets (None: chosen); Refused beyond max_workers."""
+        cap = self.get_parameter("max_workers").value
+        field = "workers" if goal.workers else "the workers parameter"
         workers = goal.workers or self.get_parameter("workers").value or None
-        if workers is not None and workers > sweep.MAX_WORKERS:
-            raise Refused("workers", f"{workers}; at most {sweep.MAX_WORKERS} local "
-                                  "workers (for more, a cluster of your own: scheduler)")
-        scheduler = goal.scheduler or self.get_parameter("scheduler").value or None
-        return points, settings, workers, scheduler
+        if workers is not None and workers > cap:
+            raise Refused(field, f"{workers}; at most {cap} local workers (this node's "
+                                 "max_workers; for more, a cluster of your own: scheduler)")
+        return workers
+
+    def _scheduler(self, goal: SimulateSweep.Goal) -> Optional[str]:
+        """The Dask scheduler a goal runs on (None: a local cluster or this process); Refused
+        for one the node's parameters do not allow."""
+        own = self.get_parameter("scheduler").value.strip()
+        named = goal.scheduler.strip()
+        if not named or named == own:
+            return own or None
+        allowed = [a.strip() for a in self.get_parameter("allowed_schedulers").value.split(",")
+                   if a.strip()]
+        if named not in allowed:
+            raise Refused("scheduler", f"{named!r} is not one this node may use: a goal may "
+                                       "name only those of the node's allowed_schedulers "
+                                       f"parameter ({', '.join(allowed) or 'none'})")
+        return named
 
     async def _execute(self, goal_handle) -> SimulateSweep.Result:
         done = Future()
@@ -127,9 +159,11 @@ class SweepNode(Node):
             try:
                 with self._one_at_a_time:
                     done.set_result(self._sweep(goal_handle))
-            except Exception as bug:  # noqa: BLE001 - not a fault of the sweep: goal aborts
+            except Exception as bug:  # noqa: BLE001 - the goal aborts saying why
                 self.get_logger().error(f"sweep failed: {bug!r}")
-                done.set_exception(bug)
+                done.set_result((SimulateSweep.Result(
+                    success=False, message=f"sweep failed: {type(bug).__name__}: {bug}"),
+                    "abort"))
             self._sweep_over.trigger()
 
         threading.Thread(target=run, name="sweep", daemon=True).start()
@@ -183,6 +217,9 @@ class SweepNode(Node):
                                    on_choice=lambda why: self.get_logger().info(f"sweep {why}"),
                                    should_stop=lambda: (goal_handle.is_cancel_requested
                                                         or not rclpy.ok(context=self.context)))
+        except Refused as error:  # a cluster that cannot run the sweep
+            return SimulateSweep.Result(success=False, rows_total=len(points),
+                                        message=str(error)), "abort"
         except (OSError, TimeoutError, ValueError) as error:  # a scheduler it cannot reach
             return SimulateSweep.Result(success=False, rows_total=len(points),
                                         message=f"scheduler: {type(error).__name__}: {error}"
