@@ -119,7 +119,8 @@ def test_bad_command_lines_exit_2_with_one_line_and_no_traceback(args, named):
 
 @pytest.mark.parametrize("field, tamper", [
     ("total_mass", lambda d: setattr(d, "total_mass", 100.0 * d.total_mass)),
-    ("buckling_load", lambda d: setattr(d, "buckling_load", float("inf"))),
+    # finite: a non-finite or overflowing figure is refused at the sim's door (the next test)
+    ("buckling_load", lambda d: setattr(d, "buckling_load", 1e3 * d.buckling_load)),
     ("predicted_h_max", lambda d: setattr(d, "predicted_h_max", 2.0 * d.predicted_h_max)),
 ])
 def test_a_design_that_contradicts_itself_fails_by_name(start_stack, stack_client, field,
@@ -219,7 +220,8 @@ def test_64_goals_at_once_through_one_client_are_all_answered_and_judged(start_s
         if v is None or not v.passed]
 
 
-@pytest.mark.parametrize("field", ["leg_length", "body_mass", "force"])
+# the robot's own figures, and one it is only judged by (its margins P_buc / load were inf)
+@pytest.mark.parametrize("field", ["leg_length", "body_mass", "force", "buckling_load"])
 def test_a_goal_whose_magnitudes_overflow_is_refused_by_field_not_reported_ok(
         start_stack, stack_client, field):
     from jump_msgs_defs.msg import JumpResult, SimSettings

@@ -1,12 +1,14 @@
 """What a ROS peer sends the stack's nodes, fuzzed: a design request, or a jump goal whose
 design or settings carry a hostile number in one field (NaN, ±inf, 0, -0, the largest and
-smallest doubles, a negative), or a landing mode out of its range. Each is answered, as a
-design or jump that holds together or as a refusal whose message names a field, never a
-success with a NaN; and every node lives on (their processes are looked at after each)."""
+smallest doubles, a negative), or a landing mode out of its range. Each is answered: as a
+design or jump that holds together, as a refusal whose message names a field, or (a jump that
+went ahead) as the fault it met with its message, a diverged step say; never a success with a
+NaN; and every node lives on (their processes are looked at after each)."""
 
 from __future__ import annotations
 
 import math
+import re
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -26,6 +28,10 @@ DESIGN_FLOATS = sorted(name for name, kind in Design.get_fields_and_field_types(
 SETTINGS_FLOATS = ["force_scale", "timestep", "flight_timestep", "max_sim_time"]
 REQUEST_FLOATS = ["jump_rate", "leg_length", "mass_rate", "force_mass_rate"]
 FAST = dict(landing_mode=SimSettings.LANDING_NONE)  # no landing: the fuzz is about the door
+# What a run that went ahead may end in, besides OK, each with its message.
+FAULTS = (JumpResult.STATUS_NO_JUMP, JumpResult.STATUS_DIVERGED, JumpResult.STATUS_TIMEOUT)
+# A refusal's message: a field's name (dotted where it is a part's), a colon, the reason.
+NAMES_A_FIELD = re.compile(r"^[a-z][a-z_]*(\.[a-z_]+)*: \S")
 
 
 @pytest.fixture(scope="module")
@@ -64,8 +70,8 @@ def test_a_design_request_with_a_hostile_number_is_answered_or_refused_by_name(
     assert response is not None, f"no answer to {field}={value!r}"
     if response.success:
         assert _finite_figures(response.design), (field, value)
-    else:
-        assert response.message.split(":")[0], response.message  # names what it refused
+    else:  # `field: reason`, the field a request's or its design's
+        assert NAMES_A_FIELD.match(response.message), (field, value, response.message)
     assert not nodes.dead(), f"{nodes.dead()} died of {field}={value!r}"
 
 
@@ -89,9 +95,12 @@ def test_a_jump_goal_with_a_hostile_field_is_judged_or_refused_and_the_nodes_liv
     if action.success:
         assert action.result.status == JumpResult.STATUS_OK
         assert _finite_figures(action.result), (part, field, value)
-    else:
-        assert action.result.status != JumpResult.STATUS_OK and action.result.message, (
-            part, field, value, action.result.message)
+    elif action.result.status == JumpResult.STATUS_REJECTED:  # refused at the door
+        assert NAMES_A_FIELD.match(action.result.message), (part, field, value,
+                                                            action.result.message)
+    else:  # run, and reported as the fault it met (a diverged step, a robot left standing)
+        assert action.result.status in FAULTS and action.result.message, (
+            part, field, value, action.result.status, action.result.message)
     assert not nodes.dead(), f"{nodes.dead()} died of {part}.{field}={value!r}"
 
 

@@ -121,7 +121,9 @@ def test_a_scheduler_killed_mid_sweep_leaves_rows_with_reasons_and_no_tracebacks
     assert len(done) == len(points) and all(row is not None for row in rows)
     lost = [row for row in rows if row["sim"]["status"] == sweep.ERROR_STATUS]
     assert lost and all("the sweep's task failed" in row["sim"]["message"] for row in lost)
-    # and what Dask says of a broken connection is one line, its error in it
+    # and what Dask says of a broken connection is one line, its error in it: the filter on
+    # its loggers, asked directly (under pytest, Dask's records go to pytest's own capture,
+    # not to the stderr a user sees)
     import logging
     logger = logging.getLogger("distributed.client")
     try:

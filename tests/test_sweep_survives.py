@@ -118,3 +118,32 @@ def test_a_full_disk_stops_the_sweep_at_once_and_keeps_the_previous_table(tmp_pa
         assert 10 <= kept < 400, kept  # stopped at the first row it could not write
     finally:
         subprocess.run(["umount", str(disk)], check=False)
+
+
+def test_a_sweep_refused_before_its_first_row_leaves_nothing_to_resume(tmp_path):
+    out = tmp_path / "table.csv"
+    # port 9 (discard): no Dask scheduler there
+    done = run_jumpctl("sweep", "--jump-rate", "0.92", "--leg-length", "0.01", "--landing",
+                       "none", "--scheduler", "tcp://127.0.0.1:9", "--out", str(out),
+                       timeout=4 * DEADLINE)
+    assert done.returncode == 1 and "cannot be reached" in done.stderr, done.stderr
+    assert not out.exists() and not pathlib.Path(f"{out}.partial").exists()
+
+
+def test_a_sweep_piped_into_a_reader_that_stops_early_ends_quietly():
+    # rows on stdout as they complete: a `| head -2` closes the pipe while the sweep runs
+    sweep = subprocess.Popen([str(ROOT / "jumpctl"), "sweep", "--jump-rate", "0.92",
+                              "--leg-length", "0.01:0.3:40:log", "--landing", "none",
+                              "--workers", "1"], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    try:
+        header, first = sweep.stdout.readline(), sweep.stdout.readline()
+        assert header.startswith("index,") and first.startswith("0,"), (header, first)
+        sweep.stdout.close()
+        said = sweep.stderr.read()
+        assert sweep.wait(timeout=4 * DEADLINE) == 0, said
+    finally:
+        if sweep.poll() is None:
+            sweep.kill()
+            sweep.wait()
+    assert "cannot be reached" not in said and "Traceback" not in said, said

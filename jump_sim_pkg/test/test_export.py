@@ -87,10 +87,13 @@ def test_the_mjcf_and_the_urdf_are_the_same_rigid_bodies(l, m_hat, j_hat):
             list(du.xipos[ur.body(part).id]), rel=1e-12, abs=1e-15)
         assert sorted(mj.body(part).inertia) == pytest.approx(sorted(ur.body(part).inertia),
                                                               rel=1e-12)
-    # the leg's inertia across is the cylinder's, not a placeholder (1.3e4x off once)
+    # the leg's inertias are the cylinder's: about its axis m r^2 / 2 (a placeholder was
+    # 1.3e4x off there once), across m (3 r^2 + l^2) / 12
     radius = 0.5 * r.leg_diameter
     assert min(mj.body("leg").inertia) == pytest.approx(
         max(MIN_INERTIA, r.leg_mass * radius ** 2 / 2.0), rel=1e-12)
+    assert max(mj.body("leg").inertia) == pytest.approx(
+        r.leg_mass * (3.0 * radius ** 2 + l ** 2) / 12.0, rel=1e-12)
     assert ur.body_geomnum[ur.body("body").id] == 1  # the body collides, as its box
 
 

@@ -142,8 +142,9 @@ def cmd_sweep(args) -> int:
     if args.resume and args.record:
         raise Refused.of("--resume: a sweep through the stack (--record) runs whole")
     from jump_sim_pkg.cli.sweep_out import SweepOut, sweep_digest
+    # through the stack, rows come all at once with the goal's result: nothing to keep early
     out = SweepOut(args.out, args.json, points, sweep_digest(grid, settings, args.json),
-                   args.resume)
+                   args.resume, as_they_come=not args.record)
     if out.resumed:
         print(f"sweep: resuming: {out.resumed} of {len(points)} rows done already, in "
               f"{out.partial}", file=sys.stderr)
@@ -200,7 +201,8 @@ def _swept_rows(args, points, settings, scheduler: Optional[str], out, should_st
 
 class _Stop:
     """The first Ctrl-C (SIGINT) or SIGTERM a sweep gets, while installed: the sweep stops
-    between rows and keeps every row done; a second one stops at once (KeyboardInterrupt)."""
+    between rows and keeps every row done; a second one stops at once (KeyboardInterrupt,
+    exit 130), the rows written so far in the partial file."""
 
     def __init__(self) -> None:
         self.signum = 0
@@ -308,8 +310,8 @@ def _on_cluster(work, scheduler: Optional[str]):
     """work(), with a scheduler that cannot be reached or parsed reported in one line."""
     try:
         return work()
-    except Refused:  # a ValueError too, but the grid's or the settings', not the address's
-        raise
+    except (Refused, BrokenPipeError):  # the grid's or the settings'; stdout closed early (a
+        raise  # `| head`): neither is the address's
     except ValueError as error:  # a malformed address
         raise Refused.of(f"--scheduler {scheduler!r}: {error}") from None
     except (OSError, TimeoutError) as error:

@@ -39,7 +39,7 @@ class SweepOut:
     """The rows of one sweep of `points`, as they come (write), kept whole (finish)."""
 
     def __init__(self, path: Optional[str], json_lines: bool, points: Sequence,
-                 digest: str, resume: bool) -> None:
+                 digest: str, resume: bool, as_they_come: bool = True) -> None:
         from jump_sim_pkg.core import sweep
         self.path = path
         self.json_lines = json_lines
@@ -52,6 +52,9 @@ class SweepOut:
         self._next = 0  # stdout: the first index not yet printed
         self._header = self._line(sweep.header()) if not json_lines else ""
         self._file = None
+        # False: the rows are only kept in memory until finish (a sweep through the stack gets
+        # them all at once), and no partial file is made
+        self._as_they_come = as_they_come
         if path is None:
             if resume:
                 raise Refused("--resume", "needs --out FILE (the file an interrupted sweep "
@@ -59,13 +62,15 @@ class SweepOut:
             if self._header:
                 sys.stdout.write(self._header)
             return
-        if os.path.exists(self.partial):
+        if os.path.exists(self.partial) and as_they_come:
             if not resume:
                 raise Refused("--out", f"{self.partial} holds the rows of an interrupted "
                                        "sweep: --resume continues it (the same grid and "
                                        "settings); delete it to start over")
             self._read_back()
-        self._open_partial()
+            self._open_partial()  # the rows read back, anew (a row cut short dropped)
+        # else the partial file is made with the first row: a sweep refused before its first
+        # row (a cluster that cannot run it, say) leaves nothing to resume
 
     # -- the rows as they come --------------------------------------------------------------
 
@@ -78,7 +83,9 @@ class SweepOut:
                 sys.stdout.write(self.lines[self._next])
                 self._next += 1
             sys.stdout.flush()
-        else:
+        elif self._as_they_come:
+            if self._file is None:
+                self._open_partial()
             try:
                 self._file.write(line)
                 self._file.flush()
@@ -86,6 +93,8 @@ class SweepOut:
                 raise WriteFailed(f"--out {self.path}: cannot write row {index}: {error}") \
                     from None
             self.lines[index] = line  # only once it is in the file: done is what is kept
+        else:
+            self.lines[index] = line
         self.passed[index] = bool(row["verdict"]["passed"])
 
     def done(self) -> set[int]:
@@ -125,7 +134,8 @@ class SweepOut:
             raise WriteFailed(f"--out {self.path}: cannot write the table: {error}; "
                               f"{self.path} is as it was, the rows stay in {self.partial} "
                               "(--resume once there is room)") from None
-        os.unlink(self.partial)
+        if os.path.exists(self.partial):
+            os.unlink(self.partial)
 
     def stopped(self) -> str:
         """The sweep stopped before every row was done: where its rows are."""
@@ -133,6 +143,8 @@ class SweepOut:
             self.finish()  # what is done goes out; stdout keeps nothing for later
             return "the rows done are above"
         self._close()
+        if not self._as_they_come:
+            return f"nothing written to {self.path} (a sweep through the stack runs whole)"
         return (f"{len(self.lines)} rows kept in {self.partial}; the same command with "
                 "--resume runs the rest")
 
@@ -155,8 +167,11 @@ class SweepOut:
     def _read_back(self) -> None:
         """The rows of the partial file, each checked to be this sweep's: Refused where the
         file is another sweep's or not one at all."""
-        with open(self.partial, encoding="utf-8", newline="") as stream:
-            text = stream.read()
+        try:
+            with open(self.partial, encoding="utf-8", newline="") as stream:
+                text = stream.read()
+        except (OSError, UnicodeDecodeError) as error:
+            raise Refused("--resume", f"{self.partial}: {error}") from None
         first, _, rest = text.partition("\n")
         if first != f"{_FIRST_LINE}{self.digest}":
             raise Refused("--resume", f"{self.partial} is not this sweep's (another grid, "
@@ -166,7 +181,11 @@ class SweepOut:
         if self.json_lines:
             records = [json_line for json_line in rest.splitlines() if json_line.strip()]
         else:
-            records = list(csv.reader(io.StringIO(rest)))
+            try:
+                records = list(csv.reader(io.StringIO(rest)))
+            except csv.Error as error:
+                raise Refused("--resume", f"{self.partial}: not a sweep table: {error}") \
+                    from None
             if not records or self._line(records[0]) != self._header:
                 raise Refused("--resume", f"{self.partial}: not a sweep table of this "
                                           "version")

@@ -235,7 +235,8 @@ def run_sweep(points: Sequence[DesignPoint], settings: SweepSettings = SweepSett
               on_row: Optional[OnRow] = None,
               should_stop: Optional[Callable[[], bool]] = None,
               on_choice: Optional[Callable[[str], None]] = None,
-              skip: Collection[int] = ()) -> list[Optional[dict]]:
+              skip: Collection[int] = (), max_workers: int = MAX_WORKERS
+              ) -> list[Optional[dict]]:
     """Every point's row, in input order.
 
     workers=1 without a scheduler runs here, one after the other; a scheduler (an address,
@@ -246,7 +247,8 @@ def run_sweep(points: Sequence[DesignPoint], settings: SweepSettings = SweepSett
     ran. on_row gets each row as it completes (in completion order). should_stop is asked
     between rows: once it answers True, nothing more is started, pending work is cancelled
     and the rows not done are None. The points whose indices are in `skip` (rows a resumed
-    sweep has already) are not run: their rows are None.
+    sweep has already) are not run: their rows are None. A chosen local cluster has at most
+    max_workers workers.
     """
     settings.check()
     if settings.motor is None and any(point.ratio != 0.0 for point in points):
@@ -264,7 +266,7 @@ def run_sweep(points: Sequence[DesignPoint], settings: SweepSettings = SweepSett
             return rows  # stopped: nothing more is started
         todo = todo[len(probe):]
         workers, why = choose_where(len(todo), (time.perf_counter() - started) / len(probe),
-                                    len(os.sched_getaffinity(0)) or 1)
+                                    min(max_workers, len(os.sched_getaffinity(0)) or 1))
         if on_choice is not None:
             on_choice(why)
     if not todo or (scheduler is None and workers == 1):

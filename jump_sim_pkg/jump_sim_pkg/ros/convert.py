@@ -26,9 +26,27 @@ _ROBOT_FIELDS = {"leg_length": "leg_length", "stroke": "stroke", "leg_diameter":
 ROBOT_MAGNITUDES = (1e-60, 1e60)
 
 
+def _check_magnitudes(message, prefix: str) -> None:
+    """Every float of a message finite and within ROBOT_MAGNITUDES' largest: the sim and its
+    report compute with them (a margin P_buc / load of a 1e308 P_buc is inf); ValueError names
+    the first field that is not."""
+    for name, kind in message.get_fields_and_field_types().items():
+        if kind != "double":
+            continue
+        value = float(getattr(message, name))
+        if not (math.isfinite(value) and abs(value) <= ROBOT_MAGNITUDES[1]):
+            raise ValueError(f"{prefix}{name}: {value!r} is beyond what the simulation "
+                             f"computes with (finite, at most {ROBOT_MAGNITUDES[1]:g} in SI "
+                             "units)")
+
+
 def robot_from_design(design: DesignMsg):
     """The physical RobotSpec of a Design message; ValueError names the first bad field."""
     from jump_sim_pkg.core.robot import RobotSpec  # MuJoCo: only the sim node builds robots
+    _check_magnitudes(design, "design.")
+    _check_magnitudes(design.constants, "design.constants.")
+    if design.has_motor:
+        _check_magnitudes(design.motor_drive, "design.motor_drive.")
     values = {}
     for field, spec_field in _ROBOT_FIELDS.items():
         value = float(getattr(design, field))

@@ -149,13 +149,14 @@ def load_params_file(path: str) -> dict[str, dict]:
     as --param items are, before anything starts; ValueError names the file, the node, the
     parameter and the reason."""
     try:
-        with open(path, encoding="utf-8") as stream:
-            text = stream.read(PARAMS_FILE_MAX_BYTES + 1)
+        with open(path, "rb") as stream:
+            data = stream.read(PARAMS_FILE_MAX_BYTES + 1)
+        if len(data) > PARAMS_FILE_MAX_BYTES:
+            raise ValueError(f"--params-file {path}: larger than {PARAMS_FILE_MAX_BYTES} "
+                             "bytes; a parameters file of this stack is a few hundred")
+        text = data.decode("utf-8")
     except (OSError, UnicodeDecodeError) as error:
         raise ValueError(f"--params-file {path}: {error}") from None
-    if len(text) > PARAMS_FILE_MAX_BYTES:
-        raise ValueError(f"--params-file {path}: larger than {PARAMS_FILE_MAX_BYTES} bytes; "
-                         "a parameters file of this stack is a few hundred")
     document = load_plain_yaml(text, f"--params-file {path}", "a ROS 2 parameters file")
     if not isinstance(document, dict):
         raise ValueError(f"--params-file {path}: expected NODE: {{ros__parameters: ...}}")

@@ -214,6 +214,7 @@ class SweepNode(Node):
         try:
             rows = sweep.run_sweep(points, settings, workers=workers, scheduler=scheduler,
                                    on_row=on_row,
+                                   max_workers=self.get_parameter("max_workers").value,
                                    on_choice=lambda why: self.get_logger().info(f"sweep {why}"),
                                    should_stop=lambda: (goal_handle.is_cancel_requested
                                                         or not rclpy.ok(context=self.context)))
