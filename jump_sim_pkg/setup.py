@@ -25,6 +25,7 @@ setup(
             'sim_node = jump_sim_pkg.ros.sim_node:main',
             'monitor_node = jump_sim_pkg.ros.monitor_node:main',
             'sweep_node = jump_sim_pkg.ros.sweep_node:main',
+            'reference_controller = jump_sim_pkg.ros.reference_controller:main',
             'jump_stack = jump_sim_pkg.cli.main:jump_stack',
             'jumpctl = jump_sim_pkg.cli.main:main',
         ],

@@ -25,7 +25,8 @@ HOSTILE = st.sampled_from([math.nan, math.inf, -math.inf, 0.0, -0.0, -1.0, 1e308
                            5e-324, 1e-300, 1e300, 1e-9, 1e9])
 DESIGN_FLOATS = sorted(name for name, kind in Design.get_fields_and_field_types().items()
                        if kind == "double")
-SETTINGS_FLOATS = ["force_scale", "timestep", "flight_timestep", "max_sim_time"]
+SETTINGS_FLOATS = ["force_scale", "timestep", "flight_timestep", "max_sim_time", "control_rate",
+                   "command_timeout"]
 REQUEST_FLOATS = ["jump_rate", "leg_length", "mass_rate", "force_mass_rate"]
 FAST = dict(landing_mode=SimSettings.LANDING_NONE)  # no landing: the fuzz is about the door
 # What a run that went ahead may end in, besides OK, each with its message.

@@ -9,6 +9,7 @@ from rclpy.parameter import Parameter
 from jump_design_pkg.design_node import DesignNode
 from jump_stack_pkg.wire import COMMON_PARAMETERS, NODE_PARAMETERS
 from jump_sim_pkg.ros.monitor_node import MonitorNode
+from jump_sim_pkg.ros.reference_controller import ReferenceController
 from jump_sim_pkg.ros.sim_node import SimNode
 from jump_sim_pkg.ros.stack import parse_params
 from jump_sim_pkg.ros.sweep_node import SweepNode
@@ -16,7 +17,7 @@ from jump_sim_pkg.ros.sweep_node import SweepNode
 from conftest import run_jumpctl
 
 NODE_CLASSES = {"design_node": DesignNode, "sim_node": SimNode, "monitor_node": MonitorNode,
-                "sweep_node": SweepNode}
+                "sweep_node": SweepNode, "reference_controller": ReferenceController}
 TYPES = {Parameter.Type.DOUBLE: float, Parameter.Type.INTEGER: int,
          Parameter.Type.STRING: str, Parameter.Type.BOOL: bool}
 

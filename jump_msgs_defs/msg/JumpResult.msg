@@ -41,4 +41,6 @@ uint32 steps                 # MuJoCo steps taken
 uint32 flight_steps          # of which RK4 steps in free flight
 float64 sim_time             # sim time the run covered [s]
 float64 wall_time            # wall-clock time of the run [s]
+uint32 commands              # outside control: commands applied, one a control period [-]; 0 under the sim's own
+uint32 commands_clipped      # of which beyond what the actuator gives at that speed, applied at its limit [-]
 string mujoco_version

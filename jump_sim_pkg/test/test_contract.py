@@ -9,7 +9,7 @@ from jump_msgs_defs.msg import JumpResult, JumpState, JumpTrajectory, SimSetting
 
 from jump_sim_pkg.ros import convert
 from jump_sim_pkg.ros.convert import split_stamp
-from jump_sim_pkg.core.outcome import Landing, Phase, Sample, Status
+from jump_sim_pkg.core.outcome import Control, Landing, Phase, Sample, Status
 from jump_sim_pkg.core.outcome import LANDING_NAMES
 
 
@@ -22,6 +22,7 @@ def _constants(message_class, prefix: str) -> dict[str, int]:
     (Phase, JumpState, "PHASE_", set()),
     (Status, JumpResult, "STATUS_", set()),
     (Landing, SimSettings, "LANDING_", {"DEFAULT"}),  # DEFAULT: a goal's "the node's"
+    (Control, SimSettings, "CONTROL_", {"DEFAULT"}),
 ])
 def test_each_core_enum_is_its_message_constants(enum_class, message_class, prefix, extra):
     constants = _constants(message_class, prefix)

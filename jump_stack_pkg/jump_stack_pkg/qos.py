@@ -54,3 +54,8 @@ JOINT_STATES = _reliable(100, DurabilityPolicy.VOLATILE)
 # Markers of the robot for RViz and Foxglove: reliable, as their displays subscribe by default
 # (a best-effort publisher would match none of them), with room for a burst of an unpaced run.
 MARKERS = _reliable(100, DurabilityPolicy.VOLATILE)
+
+# An outside controller's stroke commands: reliable, as ros2_control's effort controllers
+# subscribe to theirs (a best-effort publisher would match none of them), keep-last 10. In
+# lockstep one is in flight at a time; without it the newest is what counts.
+STROKE_COMMANDS = _reliable(10, DurabilityPolicy.VOLATILE)

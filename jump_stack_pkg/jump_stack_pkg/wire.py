@@ -8,7 +8,7 @@ two stacks run side by side under two namespaces (`jumpctl up --namespace`, the 
 
 from jump_stack_pkg.qos import (ACTION_REQUESTS, JOINT_STATES, KEPT_RESULTS, KEPT_TRAJECTORIES,
                                  KEPT_VERDICTS, LATCHED_DESIGN, MARKERS, PHASE_EVENTS,
-                                 RELIABLE_EVENTS, SENSOR_STATE)
+                                 RELIABLE_EVENTS, SENSOR_STATE, STROKE_COMMANDS)
 
 # The service (rclpy's default QoS for services) and the actions.
 DESIGN_SERVICE = "jump/compute_design"  # jump_msgs_defs/srv/ComputeDesign
@@ -33,6 +33,11 @@ DIAGNOSTICS_TOPIC, DIAGNOSTICS_QOS = "/diagnostics", RELIABLE_EVENTS  # diagnost
 # robot_state_publisher keeps its own; and drawn, leg and body (visualization_msgs/MarkerArray).
 ROBOT_DESCRIPTION_TOPIC, ROBOT_DESCRIPTION_QOS = "robot_description", LATCHED_DESIGN
 MARKERS_TOPIC, MARKERS_QOS = "jump/markers", MARKERS
+# An outside controller's stroke force [N], one value of std_msgs/Float64MultiArray, as
+# ros2_control's effort_controllers/JointGroupEffortController named stroke_effort_controller
+# takes its commands (SimSettings.CONTROL_EXTERNAL).
+STROKE_COMMANDS_TOPIC = "stroke_effort_controller/commands"
+STROKE_COMMANDS_QOS = STROKE_COMMANDS
 
 # Design ids of a sweep's rows start with this: they are published on DESIGN_TOPIC with their
 # results, and a sim node in auto mode does not jump them again.
@@ -51,7 +56,8 @@ NODE_PARAMETERS: dict[str, dict[str, type]] = {
                  "landing_mode": str, "sample_rate": float, "publish_rate": float,
                  "clock_rate": float, "joint_state_rate": float, "real_time_factor": float, "damping_ratio": float,
                  "max_sim_time": float, "auto_simulate": bool,
-                 "robot_state_publisher": str},
+                 "robot_state_publisher": str, "control": str, "control_rate": float,
+                 "lockstep": bool, "command_timeout": float, "controller": str},
     "monitor_node": {"h_max_tolerance": float, "jump_rate_tolerance": float,
                      "v_liftoff_tolerance": float, "e_los_tolerance": float,
                      "stroke_load_tolerance": float, "landing_load_tolerance": float,
@@ -60,6 +66,8 @@ NODE_PARAMETERS: dict[str, dict[str, type]] = {
                      "result_timeout": float, "expect_every_design": bool},
     "sweep_node": {"workers": int, "scheduler": str, "allowed_schedulers": str,
                    "max_workers": int},
+    "reference_controller": {"robot_description": str, "start_time": float,
+                             "control_rate": float},
 }
 # Every node has rclpy's own too.
 COMMON_PARAMETERS: dict[str, type] = {"use_sim_time": bool,

@@ -18,7 +18,7 @@ from jump_msgs_defs.msg import JumpResult, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
 from jump_sim_pkg.cli.checks import namespace_of
 from jump_sim_pkg.cli.output import progress, write_trajectory
-from jump_sim_pkg.core.outcome import LANDING_NAMES
+from jump_sim_pkg.core.outcome import CONTROL_NAMES, LANDING_NAMES
 
 EXIT_OK, EXIT_FAILED, EXIT_REFUSED = 0, 1, 2
 DISCOVERY_WAIT = 1.0  # how long a running stack has to answer before one is started [s]
@@ -136,7 +136,8 @@ JUMP_ARGS: dict[str, tuple[str, object]] = {
     "ratio": (NUMBER, None), "json": (FLAG, False), "force_scale": (NUMBER, None),
     "landing": (TEXT, None), "render": (TEXT, None), "slow_motion": (NUMBER, 1.0),
     "trajectory": (TEXT, None), "strict": (FLAG, False), "record": (TEXT, None),
-    "namespace": (TEXT, ""),
+    "namespace": (TEXT, ""), "control": (TEXT, None), "control_rate": (NUMBER, None),
+    "no_lockstep": (FLAG, False), "command_timeout": (NUMBER, None), "controller": (TEXT, None),
 }
 
 
@@ -156,10 +157,34 @@ def jump_args_of(values: dict):
         out[name] = None if value is None and default is None else _of_kind(name, kind, value)
     if out["sizing"] not in SIZINGS:
         raise Refused("args.sizing", f"must be one of {', '.join(SIZINGS)}, got {out['sizing']!r}")
-    if out["landing"] is not None and out["landing"] not in LANDING_NAMES:
-        raise Refused("args.landing", f"must be one of {', '.join(LANDING_NAMES)}, got "
-                                      f"{out['landing']!r}")
+    for name, names in (("landing", LANDING_NAMES), ("control", CONTROL_NAMES)):
+        if out[name] is not None and out[name] not in names:
+            raise Refused(f"args.{name}", f"must be one of {', '.join(names)}, got "
+                                          f"{out[name]!r}")
+    if out["render"] is not None and out["control"] == "external":
+        raise Refused("args.render", RENDER_NOT_EXTERNAL)
     return argparse.Namespace(**out)
+
+
+# Why a jump under outside control is not filmed.
+RENDER_NOT_EXTERNAL = ("films the jump again in this process, under the sim's own control; "
+                       "not a controller's (--control external): --trajectory or --record "
+                       "keep that one")
+
+
+def jump_settings(args) -> SimSettings:
+    """A jump's SimSettings from its arguments: each one given, the sim node's parameter for
+    each one not (0, DEFAULT, "")."""
+    settings = SimSettings(force_scale=args.force_scale or 0.0)
+    if args.landing is not None:
+        settings.landing_mode = int(LANDING_NAMES[args.landing])
+    if args.control is not None:
+        settings.control = int(CONTROL_NAMES[args.control])
+    settings.control_rate = args.control_rate or 0.0
+    settings.command_timeout = args.command_timeout or 0.0
+    settings.lockstep = SimSettings.LOCKSTEP_OFF if args.no_lockstep else 0
+    settings.controller = args.controller or ""
+    return settings
 
 
 def _of_kind(name: str, kind: str, value):
@@ -183,9 +208,7 @@ def run_jump_call(client, args, on_state=None) -> tuple[int, dict]:
     on_state(state dict), if given, gets the action's feedback as the jump runs."""
     from jump_design_pkg import convert as design_convert
     response = call_design(client, design_request(args))
-    landing = (SimSettings.LANDING_DEFAULT if args.landing is None
-               else int(LANDING_NAMES[args.landing]))
-    settings = SimSettings(force_scale=args.force_scale or 0.0, landing_mode=landing)
+    settings = jump_settings(args)
     trajectory_file = getattr(args, "trajectory", None)
     from jump_sim_pkg.ros.convert import state_to_dict
     action_result = client.simulate(
@@ -211,6 +234,9 @@ def run_jump_call(client, args, on_state=None) -> tuple[int, dict]:
 # After the verdict, a recording waits this long for what the nodes send about it last (the
 # verdict's /diagnostics status, the monitor's summary) [s].
 RECORD_TAIL = 1.2  # [s]
+# After a sweep's answer, a recording waits at most this long for every row's design, result
+# and verdict to reach it [s].
+RECORD_ROWS_WAIT = 30.0  # [s]
 
 
 # What a sweep through the stack publishes on: its rows' designs and results (the sweep node),
@@ -279,6 +305,11 @@ def recorded_sweep(goal, points: list, args) -> list[dict]:
                     raise RuntimeError(f"no sweep result: {client.last_failure or 'refused'}")
                 if not answer.success and not answer.results:
                     raise Refused.of(answer.message)
+                # every row's design, result and the monitor's verdict, which may come well
+                # after the answer on a loaded machine; then the last statuses
+                rows = len(answer.results)
+                recorder.wait_counted({topic: rows for topic in SWEEP_PUBLISHES[:3]},
+                                      RECORD_ROWS_WAIT)
                 time.sleep(RECORD_TAIL)
         say_recorded(recorder)
     def index(design_id: str) -> int:  # a row's id ends in its index in the grid

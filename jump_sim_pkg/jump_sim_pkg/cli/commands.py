@@ -15,8 +15,8 @@ from typing import Optional
 from jump_design_pkg.errors import Refused
 from jump_design_pkg.quantities import SIZINGS
 from jump_msgs_defs.msg import JumpResult, SimSettings
-from jump_sim_pkg.cli.calls import (EXIT_FAILED, EXIT_OK, call_design, design_request,
-                                    jump_here, recorded_sweep, stack_for_call)
+from jump_sim_pkg.cli.calls import (EXIT_FAILED, EXIT_OK, RENDER_NOT_EXTERNAL, call_design,
+                                    design_request, jump_here, recorded_sweep, stack_for_call)
 from jump_sim_pkg.cli.checks import (check_out_file, check_out_folder, check_record, grid_arg,
                                      namespace_of)
 from jump_sim_pkg.cli.output import (LiveLine, design_table, jump_table,
@@ -78,6 +78,8 @@ def cmd_jump(args) -> int:
         raise Refused.of(f"--force-scale: must be a finite number > 0, got {args.force_scale!r}")
     if args.render is not None:
         from jump_sim_pkg.core.render import MAX_SLOW_MOTION, MIN_SLOW_MOTION, SUFFIXES
+        if args.control == "external":
+            raise Refused.of(f"--render: {RENDER_NOT_EXTERNAL}")
         check_out_file(args.render, SUFFIXES, "--render")
         if not (math.isfinite(args.slow_motion)
                 and MIN_SLOW_MOTION <= args.slow_motion <= MAX_SLOW_MOTION):

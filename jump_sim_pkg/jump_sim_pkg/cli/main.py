@@ -6,6 +6,7 @@
   jumpctl jump   --jump-rate J --leg-length L [--mass-rate M] [--force-scale S] [--strict]
                  [--render FILE.png|gif|mp4 [--slow-motion S]] [--record BAG]
                  [--trajectory FILE.csv] [--json] [--namespace NS]
+                 [--control canned|external [--controller NODE] [--no-lockstep] ...]
   jumpctl sweep  --jump-rate V --leg-length V [--mass-rate V] [--workers N] [--out FILE.csv]
                  [--resume] [--record BAG] [--namespace NS]
   jumpctl sweep  --figure 5|8 [--out DIR]
@@ -33,7 +34,7 @@ from jump_sim_pkg.cli.calls import EXIT_FAILED, EXIT_OK, EXIT_REFUSED
 from jump_sim_pkg.cli.checks import number, ratio
 from jump_sim_pkg.cli.commands import (cmd_design, cmd_down, cmd_export, cmd_jump, cmd_plot,
                                       cmd_sweep, cmd_up)
-from jump_sim_pkg.core.outcome import LANDING_NAMES
+from jump_sim_pkg.core.outcome import CONTROL_NAMES, LANDING_NAMES
 
 
 def design_args(p: argparse.ArgumentParser) -> None:
@@ -104,6 +105,7 @@ def _add_jump_parser(sub) -> None:
                    help="the actuator delivers force_scale * F [-] (default: the node's, 1)")
     p.add_argument("--landing", choices=tuple(LANDING_NAMES), default=None,
                    help="landing model (default: the sim node's parameter, brake)")
+    _control_args(p)
     p.add_argument("--render", metavar="FILE.png|gif|mp4",
                    help="also film the jump: a filmstrip and a height plot (.png) or a video "
                         "(.gif, .mp4, 30 frames a second)")
@@ -119,6 +121,27 @@ def _add_jump_parser(sub) -> None:
                         "rosbag2 bag folder BAG (MCAP storage, BAG/BAG.mcap)")
     namespace_arg(p)
     p.set_defaults(func=cmd_jump)
+
+
+def _control_args(p) -> None:
+    """jumpctl jump's outside control: who drives the stroke and how it is met."""
+    g = p.add_argument_group("outside control", "the stroke force from a controller of yours, "
+                             "on stroke_effort_controller/commands (std_msgs/Float64MultiArray, "
+                             "one value [N]), answering each /joint_states")
+    g.add_argument("--control", choices=tuple(CONTROL_NAMES), default=None,
+                   help="canned: the sim pushes, catches and brakes by itself; external: a "
+                        "controller does (default: the sim node's parameter, canned)")
+    g.add_argument("--control-rate", type=number, default=None, metavar="HZ",
+                   help="control periods per second of sim time (default: the node's, 1000)")
+    g.add_argument("--no-lockstep", action="store_true",
+                   help="do not wait for each period's command: the newest holds")
+    g.add_argument("--command-timeout", type=number, default=None, metavar="S",
+                   help="wall seconds without a command that end the run (default: the "
+                        "node's, 5)")
+    g.add_argument("--controller", metavar="NODE",
+                   help="a controller node handed each run's URDF as its robot_description, "
+                        "and awaited, before the run (e.g. reference_controller, "
+                        "python3 -m jump_sim_pkg.ros.reference_controller)")
 
 
 def _add_sweep_parser(sub) -> None:

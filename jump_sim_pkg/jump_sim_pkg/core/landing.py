@@ -1,5 +1,6 @@
 """The phases of a jump from its apex: descent, touchdown, and a braked or locked landing
-until the robot is at rest (jump.py's _Jump hands the run over at the apex). No ROS."""
+until the robot is at rest (phases.py's Jump, or controlled.py's, hands the run over at the
+apex). No ROS."""
 
 from __future__ import annotations
 
@@ -8,7 +9,8 @@ import math
 from jump_sim_pkg.core.outcome import Landing, Phase
 from jump_sim_pkg.core.simulation import Diverged
 from jump_sim_pkg.core.stepper import (CHUNK_STEPS, FINE_APPROACH_CONTACT_TIMES,
-                                       FLIGHT_FINE_STOP_TIMES, TOUCHDOWN_DEPTH, watch_end)
+                                       FLIGHT_FINE_STOP_TIMES, TOUCHDOWN_DEPTH,
+                                       steps_above_ground, watch_end)
 
 # At rest after landing: every speed below this fraction of the lift-off speed ...
 SETTLED_SPEED_FRACTION = 1e-4  # [-]
@@ -24,7 +26,7 @@ class LandingRun:
     rest (scaled units inside, SI in the outcome)."""
 
     def __init__(self, jump) -> None:
-        """jump: the run's jump._Jump, at its apex."""
+        """jump: the run's phases.Jump (or controlled.ControlledJump), at its apex."""
         self.sim, self.out, self.stepper = jump.sim, jump.out, jump.stepper
         self.v_liftoff = jump.v_liftoff  # [scaled] the speeds of "at rest" are fractions of it
         self.coarse_flight = jump.coarse_flight
@@ -44,8 +46,10 @@ class LandingRun:
             sim.unlock_stroke()
             sim.push(True)
 
-    def land(self) -> None:
-        """From the apex down to touchdown, then braking (or locked) until at rest."""
+    def land(self, sim_brakes: bool = True) -> None:
+        """From the apex down to touchdown, then braking (or locked) until at rest; with
+        sim_brakes False (an outside controller's run) the stroke is left to the controller
+        after touchdown, and only watched until at rest."""
         sim, out = self.sim, self.out
         self.descend()
         if sim.config.landing == Landing.LOCKED:
@@ -57,7 +61,7 @@ class LandingRun:
         peak = sim.leg_force()
         self.stepper.enter(Phase.LANDING)
         gain = 0.0
-        if sim.config.landing == Landing.BRAKE:
+        if sim_brakes and sim.config.landing == Landing.BRAKE:
             # The actuator held the stroke extended at F in the air, and still presses F as the
             # leg strikes; through the impact the brake keeps F, then holds the body's weight
             # and damps what is left of the stroke's motion.
@@ -86,6 +90,10 @@ class LandingRun:
         The striking speed [scaled, > 0]."""
         sim = self.sim
         while True:
+            far = steps_above_ground(sim)
+            if far >= 2:
+                self.stepper.advance(far)
+                continue
             t_strike, v_strike = sim.time(), abs(sim.leg_speed())
             self.step_to_ground()
             if sim.ground_force() > 0.0:

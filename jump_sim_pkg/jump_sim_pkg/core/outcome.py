@@ -12,6 +12,8 @@ import math
 MUJOCO_VERSION = importlib.metadata.version("mujoco")  # of the MuJoCo that runs the jumps
 # Slowest pacing a run accepts (0 aside): a thousandth of real time [-].
 MIN_REAL_TIME_FACTOR = 1e-3  # [-]
+# Smallest share of F a run's actuator may deliver, as the sim node's force_scale takes it [-].
+MIN_FORCE_SCALE = 1e-6  # [-]
 
 
 class Phase(enum.IntEnum):
@@ -51,6 +53,19 @@ LANDING_NAMES = {mode.name.lower(): mode for mode in Landing}
 LANDING_LABELS = {int(mode): name for name, mode in LANDING_NAMES.items()}
 
 
+class Control(enum.IntEnum):
+    """Who drives the stroke; values are SimSettings.CONTROL_*."""
+
+    CANNED = 1  # the sim itself: push, catch, hold in flight, brake the landing
+    EXTERNAL = 2  # an outside controller's force commands, one a control period (control.py)
+
+
+# The one table of control modes, as the sim node's `control` parameter, jumpctl's --control
+# and a report's settings name them.
+CONTROL_NAMES = {mode.name.lower(): mode for mode in Control}
+CONTROL_LABELS = {int(mode): name for name, mode in CONTROL_NAMES.items()}
+
+
 @dataclasses.dataclass(frozen=True)
 class SimConfig:
     """How to simulate; SI units."""
@@ -63,17 +78,28 @@ class SimConfig:
     sample_period: float = 1e-3  # sim time between state samples [s]; 0 = phase changes only
     real_time_factor: float = 0.0  # 0 = as fast as possible, 1 = wall-clock real time
     damping_ratio: float = 1.0  # of end stops, and of a ground contact without a foot [-]; 1 = critical
+    control: Control = Control.CANNED
+    # Outside control (Control.EXTERNAL): a command is taken every 1/control_rate of sim time;
+    # in lockstep the run waits for each one, up to command_timeout of wall time, and without
+    # it the newest holds (a controller silent for command_timeout ends the run either way).
+    control_rate: float = 1000.0  # [Hz] of sim time
+    lockstep: bool = True
+    command_timeout: float = 5.0  # [s] of wall time
 
     def check(self) -> None:
         """Raise ValueError naming the first field out of range."""
         checks = {
-            "force_scale": (self.force_scale, 0.0, 1e3, True),
+            # below, the actuator's force is lost beside the weights (and MuJoCo refuses a
+            # control range that rounds to nothing)
+            "force_scale": (self.force_scale, MIN_FORCE_SCALE, 1e3, False),
             "timestep": (self.timestep, 0.0, 1.0, False),
             "flight_timestep": (self.flight_timestep, 0.0, 1.0, False),
             "max_sim_time": (self.max_sim_time, 0.0, 1e5, False),
             "sample_period": (self.sample_period, 0.0, 1e3, False),
             "real_time_factor": (self.real_time_factor, 0.0, 1e3, False),
             "damping_ratio": (self.damping_ratio, 0.0, 100.0, True),
+            "control_rate": (self.control_rate, 0.0, 1e6, True),
+            "command_timeout": (self.command_timeout, 0.0, 3600.0, True),
         }
         for name, (value, low, high, strictly_positive) in checks.items():
             if not isinstance(value, (int, float)) or not math.isfinite(value):
@@ -87,6 +113,14 @@ class SimConfig:
                              f"got {self.real_time_factor!r}")
         if not isinstance(self.landing, Landing):
             raise ValueError(f"landing: must be one of {[m.name for m in Landing]}")
+        if not isinstance(self.control, Control):
+            raise ValueError(f"control: must be one of {sorted(CONTROL_NAMES)}")
+        if not isinstance(self.lockstep, bool):
+            raise ValueError(f"lockstep: must be true or false, got {self.lockstep!r}")
+        if self.control == Control.EXTERNAL and self.landing == Landing.LOCKED:
+            raise ValueError("landing: locked is the sim's own landing (it locks the stroke in "
+                             "the air); under control external the controller lands the "
+                             "robot: landing brake (simulated) or none (stop at the apex)")
 
 
 @dataclasses.dataclass(slots=True)
@@ -124,7 +158,7 @@ class JumpOutcome:
     t_catch: float = 0.0
     stroke_time: float = 0.0  # t_catch - t_stroke_start [s]
     # the actuator's largest force and power F v along the stroke during the push, read
-    # every step or every STROKE_READS-th of the stroke (jump._StrokeMeter) [N], [W]
+    # every step or every STROKE_READS-th of the stroke (phases.StrokeMeter) [N], [W]
     peak_actuator_force: float = 0.0
     peak_actuator_power: float = 0.0
     t_liftoff: float = 0.0
@@ -144,4 +178,10 @@ class JumpOutcome:
     force_scale: float = 0.0  # [-]
     landing: Landing = Landing.BRAKE
     max_sim_time: float = 0.0  # [s]
+    control: Control = Control.CANNED
+    control_rate: float = 0.0  # [Hz] of sim time; 0 under the sim's own control
+    lockstep: bool = False
+    command_timeout: float = 0.0  # [s] of wall time
+    commands: int = 0  # outside control: commands applied, one a control period
+    commands_clipped: int = 0  # of which beyond what the actuator gives, applied at its limit
     mujoco_version: str = MUJOCO_VERSION

@@ -6,14 +6,15 @@ from __future__ import annotations
 
 import math
 
-from jump_sim_pkg.core.outcome import LANDING_LABELS, JumpOutcome
+from jump_sim_pkg.core.outcome import CONTROL_LABELS, LANDING_LABELS, Control, JumpOutcome
 
 # JumpResult's measured fields, in message order; each is the key of the same name in the report.
 MEASURED_KEYS = ("status", "message", "h_max", "jump_rate", "v_liftoff", "v_stroke_end",
                  "e_los", "peak_leg_load_stroke", "peak_leg_load_landing",
                  "leg_load_margin_stroke", "leg_load_margin_landing", "t_stroke_start",
-                 "t_catch", "stroke_time", "peak_actuator_force", "peak_actuator_power", "t_liftoff", "t_apex", "t_touchdown", "t_settled", "steps",
-                 "flight_steps", "sim_time", "wall_time", "mujoco_version")
+                 "t_catch", "stroke_time", "peak_actuator_force", "peak_actuator_power",
+                 "t_liftoff", "t_apex", "t_touchdown", "t_settled", "steps", "flight_steps",
+                 "sim_time", "wall_time", "commands", "commands_clipped", "mujoco_version")
 
 
 def load_margin(p_buc: float, load: float) -> float:
@@ -32,17 +33,25 @@ def sim_report(outcome: JumpOutcome, stroke: float, p_buc: float) -> dict:
     out["settings"] = settings_report(outcome.force_scale, outcome.timestep,
                                       outcome.flight_timestep, outcome.landing,
                                       outcome.contact_stiffness, outcome.stop_stiffness,
-                                      outcome.damping_ratio, outcome.max_sim_time)
+                                      outcome.damping_ratio, outcome.max_sim_time,
+                                      outcome.control, outcome.control_rate, outcome.lockstep,
+                                      outcome.command_timeout)
     return out
 
 
 def settings_report(force_scale: float, timestep: float, flight_timestep: float, landing: int,
                     contact_stiffness: float, stop_stiffness: float,
-                    contact_damping_ratio: float, max_sim_time: float) -> dict:
-    """The settings a run used, as a report's "settings" (SI units; the landing by its name):
-    one place for an outcome's (sim_report) and a JumpResult's (convert.result_to_dict)."""
+                    contact_damping_ratio: float, max_sim_time: float,
+                    control: int = Control.CANNED, control_rate: float = 0.0,
+                    lockstep: bool = False, command_timeout: float = 0.0) -> dict:
+    """The settings a run used, as a report's "settings" (SI units; the landing and the
+    control by their names): one place for an outcome's (sim_report) and a JumpResult's
+    (convert.result_to_dict)."""
     return {"force_scale": force_scale, "timestep": timestep,
             "flight_timestep": flight_timestep,
             "landing_mode": LANDING_LABELS.get(int(landing), str(int(landing))),
             "contact_stiffness": contact_stiffness, "stop_stiffness": stop_stiffness,
-            "contact_damping_ratio": contact_damping_ratio, "max_sim_time": max_sim_time}
+            "contact_damping_ratio": contact_damping_ratio, "max_sim_time": max_sim_time,
+            "control": CONTROL_LABELS.get(int(control), str(int(control))),
+            "control_rate": control_rate, "lockstep": bool(lockstep),
+            "command_timeout": command_timeout}

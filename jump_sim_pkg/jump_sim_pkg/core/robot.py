@@ -472,7 +472,7 @@ def _add_controls(spec: mujoco.MjSpec, r: ScaledRobot, damping_ratio: float,
     # Locks the stroke where it is for a rigid landing; its data[0] is set when switched on.
     spec.add_equality(name="lock", type=mujoco.mjtEq.mjEQ_JOINT, name1="stroke", active=False,
                       solref=stop_solref, solimp=solimp_of(CONSTRAINT_IMPEDANCE))
-    # Holds the leg where it stands during the middle of the stroke (jump._Jump.mid_stroke), when
+    # Holds the leg where it stands during the middle of the stroke (phases.Jump.mid_stroke), when
     # it rests on the ground under a constant load; its data[0] is set when switched on.
     spec.add_equality(name="hold", type=mujoco.mjtEq.mjEQ_JOINT, name1="leg_z", active=False,
                       solref=solref_for(r.body_mass + r.leg_mass, r.stiffness, damping_ratio),
@@ -486,10 +486,11 @@ def _add_motor(spec: mujoco.MjSpec, r: ScaledRobot) -> None:
     exactly, the current limit as the force range. MuJoCo's dcmotor actuator models the same
     motor and more (inductance as an activation state, cogging, heating), which the prediction
     has not; this one adds no state. Built, it is a motor driven by a voltage share (ctrl 0:
-    short-circuited, braking); a jump opens its circuit while it is off (JumpSimulation.push)."""
+    short-circuited, braking; -1: reversed, as an outside controller's driver may); a jump
+    opens its circuit while it is off (JumpSimulation.push)."""
     spec.add_actuator(name="push", target="stroke", trntype=mujoco.mjtTrn.mjTRN_JOINT,
                       gear=[1.0, 0, 0, 0, 0, 0], gaintype=mujoco.mjtGain.mjGAIN_FIXED,
                       gainprm=[r.stall_force] + [0.0] * 9, biastype=mujoco.mjtBias.mjBIAS_AFFINE,
-                      biasprm=[0.0, 0.0, -r.speed_slope] + [0.0] * 7, ctrlrange=[0.0, 1.0],
+                      biasprm=[0.0, 0.0, -r.speed_slope] + [0.0] * 7, ctrlrange=[-1.0, 1.0],
                       ctrllimited=mujoco.mjtLimited.mjLIMITED_TRUE, forcerange=[-r.force, r.force],
                       forcelimited=mujoco.mjtLimited.mjLIMITED_TRUE)

@@ -89,12 +89,16 @@ class JumpSimulation:
         self.scaled = ScaledRobot.of(robot, config.force_scale)
         self.time_scales = TimeScales.of(self.scaled)
         self.contact = GroundContact.of(self.scaled, robot, config.damping_ratio)
-        self.dt = self._fine_timestep()
-        self.flight_dt = self._flight_timestep()
-        # RK4 steps of the middle of the stroke, leg held (jump._Jump.mid_stroke); 0: unused
-        self.mid_stroke_dt = self._mid_stroke_timestep()
-        self.model = build_model(robot, config.force_scale, self.dt, config.damping_ratio,
-                                 scaled=self.scaled)
+        self.dt = _fine_timestep(self)
+        self.flight_dt = _flight_timestep(self)
+        # RK4 steps of the middle of the stroke, leg held (phases.Jump.mid_stroke); 0: unused
+        self.mid_stroke_dt = _mid_stroke_timestep(self)
+        try:
+            self.model = build_model(robot, config.force_scale, self.dt, config.damping_ratio,
+                                     scaled=self.scaled)
+        except ValueError as error:  # MuJoCo's compiler: its message names no field of ours
+            raise ValueError(f"design: MuJoCo refused the robot's model: "
+                             f"{' '.join(str(error).split())}") from None
         self.data = mujoco.MjData(self.model)
         self._resolve_model()
         scale = self.scale
@@ -107,51 +111,6 @@ class JumpSimulation:
         self.qpos, self.qvel, self.ctrl = d.qpos, d.qvel, d.ctrl
         self.qfrc_constraint, self.qfrc_actuator = d.qfrc_constraint, d.qfrc_actuator
         self._warning_counts = d.warning.number  # a live view of every warning's count
-
-    def _fine_timestep(self) -> float:
-        """The fine timestep [scaled]: the configured one, or the policy's from the robot's
-        time scales; ValueError where the policy's would be below MIN_TIMESTEP."""
-        config = self.config
-        if config.timestep > 0.0:
-            return config.timestep / self.scale.time
-        ts = self.time_scales
-        # a damping ratio above 1 shortens the solref time constant (robot.solref_for)
-        dt = min(ts.stop / (STEPS_PER_STOP_TIME * max(1.0, config.damping_ratio)),
-                 ts.stroke / STEPS_PER_STROKE, ts.fall / STEPS_PER_FALL_TIME,
-                 _foot_time(self.scaled, self.contact) / STEPS_PER_STOP_TIME)
-        if not dt >= MIN_TIMESTEP:
-            raise ValueError(
-                f"timestep: this robot's time scales (stroke {ts.stroke * self.scale.time:.3g}"
-                f" s, end stop {ts.stop * self.scale.time:.3g} s) need a timestep below "
-                f"{MIN_TIMESTEP * self.scale.time:.3g} s; check the design's force and masses")
-        return dt
-
-    def _flight_timestep(self) -> float:
-        """The free-flight timestep [scaled]: the configured one, or the policy's (at most a
-        sample period); never below the fine timestep self.dt."""
-        config = self.config
-        if config.flight_timestep > 0.0:
-            flight_dt = config.flight_timestep / self.scale.time
-        else:
-            flight_dt = self.time_scales.fall / FLIGHT_STEPS_PER_FALL_TIME
-            if config.sample_period > 0.0:
-                flight_dt = min(flight_dt, config.sample_period / self.scale.time)
-        return max(flight_dt, self.dt)
-
-    def _mid_stroke_timestep(self) -> float:
-        """The RK4 timestep of the middle of the stroke [scaled], a fraction of the stroke time;
-        0 where it is not used: a timestep was given, or it would not be much larger than the
-        fine steps self.dt. Not bound to the sample period, so that what a run measures does
-        not depend on it: a state sample there comes with the step after it."""
-        # Not with a foot either: the hold gives under its load by what the coarse steps leave
-        # of its stiffness, which the column's hard contact covers, but a foot's pad, carrying
-        # its load as a spring, does not (under the hold its leg sinks some 6 times the pad's
-        # static deflection).
-        if self.config.timestep > 0.0 or self.robot.has_foot:
-            return 0.0
-        mid = min(self.time_scales.stroke / MID_STROKE_STEPS,
-                  MID_STROKE_CONTACT_TIMES * self.time_scales.contact)
-        return mid if mid >= 4.0 * self.dt else 0.0
 
     def _resolve_model(self) -> None:
         """The named joints', actuators', equalities' and geoms' slots in the model, and the
@@ -272,6 +231,34 @@ class JumpSimulation:
         else:
             self.ctrl[self._push] = self.force if on else 0.0
 
+    def take_commands(self) -> None:
+        """The stroke handed to an outside controller (controlled.py): the brake off, `push`
+        at no force until the first command; a motor's back-EMF on (command_stroke)."""
+        self.ctrl[self._brake] = 0.0
+        self.model.actuator_biasprm[self._brake][2] = 0.0
+        self.ctrl[self._push] = 0.0
+        if self.scaled.speed_slope > 0.0:
+            self.model.actuator_biasprm[self._push][2] = -self.scaled.speed_slope
+
+    def command_stroke(self, force: float) -> bool:
+        """An outside controller's stroke force [scaled] for the next control period, within
+        what the actuator gives: +-F for the ideal one. A motor's driver, as an effort
+        command's, sets its current: the force's size, at most the current limit, MuJoCo's
+        force range; the full supply voltage behind it, in the force's direction, so that the
+        back-EMF takes over where the speed leaves the motor less than that (MuJoCo's force
+        is then the motor's at full voltage, step by step). Whether the command was beyond
+        what the actuator gives now, and applied at that limit."""
+        scaled = self.scaled
+        if scaled.speed_slope <= 0.0:
+            self.ctrl[self._push] = min(max(force, -self.force), self.force)
+            return abs(force) > self.force
+        direction = 1.0 if force > 0.0 else -1.0 if force < 0.0 else 0.0
+        size = min(abs(force), self.force)
+        self.ctrl[self._push] = direction
+        self.model.actuator_forcerange[self._push] = [-size, size]
+        at_full_voltage = scaled.stall_force - direction * scaled.speed_slope * self.stroke_speed()
+        return abs(force) > min(self.force, at_full_voltage)
+
     def push_bound(self) -> float:
         """The most the push can give from now to the catch [scaled], for the step schedule:
         F; a motor's force only falls as the stroke speeds up, so its force at this speed."""
@@ -359,3 +346,53 @@ class JumpSimulation:
                            f"{self.data.time * self.scale.time:.6g} s")
         if not all(map(math.isfinite, self.qpos.tolist() + self.qvel.tolist())):
             raise Diverged("non-finite state")
+
+
+# --- the timestep policy, of a JumpSimulation being built ------------------------------
+
+def _fine_timestep(sim: "JumpSimulation") -> float:
+    """The fine timestep [scaled]: the configured one, or the policy's from the robot's
+    time scales; ValueError where the policy's would be below MIN_TIMESTEP."""
+    config = sim.config
+    if config.timestep > 0.0:
+        return config.timestep / sim.scale.time
+    ts = sim.time_scales
+    # a damping ratio above 1 shortens the solref time constant (robot.solref_for)
+    dt = min(ts.stop / (STEPS_PER_STOP_TIME * max(1.0, config.damping_ratio)),
+             ts.stroke / STEPS_PER_STROKE, ts.fall / STEPS_PER_FALL_TIME,
+             _foot_time(sim.scaled, sim.contact) / STEPS_PER_STOP_TIME)
+    if not dt >= MIN_TIMESTEP:
+        raise ValueError(
+            f"timestep: this robot's time scales (stroke {ts.stroke * sim.scale.time:.3g}"
+            f" s, end stop {ts.stop * sim.scale.time:.3g} s) need a timestep below "
+            f"{MIN_TIMESTEP * sim.scale.time:.3g} s; check the design's force and masses")
+    return dt
+
+
+def _flight_timestep(sim: "JumpSimulation") -> float:
+    """The free-flight timestep [scaled]: the configured one, or the policy's (at most a
+    sample period); never below the fine timestep sim.dt."""
+    config = sim.config
+    if config.flight_timestep > 0.0:
+        flight_dt = config.flight_timestep / sim.scale.time
+    else:
+        flight_dt = sim.time_scales.fall / FLIGHT_STEPS_PER_FALL_TIME
+        if config.sample_period > 0.0:
+            flight_dt = min(flight_dt, config.sample_period / sim.scale.time)
+    return max(flight_dt, sim.dt)
+
+
+def _mid_stroke_timestep(sim: "JumpSimulation") -> float:
+    """The RK4 timestep of the middle of the stroke [scaled], a fraction of the stroke time;
+    0 where it is not used: a timestep was given, or it would not be much larger than the
+    fine steps sim.dt. Not bound to the sample period, so that what a run measures does
+    not depend on it: a state sample there comes with the step after it."""
+    # Not with a foot either: the hold gives under its load by what the coarse steps leave
+    # of its stiffness, which the column's hard contact covers, but a foot's pad, carrying
+    # its load as a spring, does not (under the hold its leg sinks some 6 times the pad's
+    # static deflection).
+    if sim.config.timestep > 0.0 or sim.robot.has_foot:
+        return 0.0
+    mid = min(sim.time_scales.stroke / MID_STROKE_STEPS,
+              MID_STROKE_CONTACT_TIMES * sim.time_scales.contact)
+    return mid if mid >= 4.0 * sim.dt else 0.0

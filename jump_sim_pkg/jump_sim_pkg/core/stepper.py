@@ -13,7 +13,7 @@ from typing import Callable, Optional
 
 import mujoco
 
-from jump_sim_pkg.core.outcome import JumpOutcome, Phase, Sample
+from jump_sim_pkg.core.outcome import Control, JumpOutcome, Phase, Sample
 from jump_sim_pkg.core.simulation import JumpSimulation
 
 # Steps taken in C between state samples while no event is near, at most [-]; also how often
@@ -71,6 +71,11 @@ class Pacer:
         self.on_slice = on_slice  # called after each slice of sleep
         self.start = time.perf_counter()
 
+    def restart(self, sim_time: float) -> None:
+        """Hold the run to the wall clock from now on, as if at sim_time [scaled] now."""
+        if self.factor > 0.0:
+            self.start = time.perf_counter() - sim_time * self.time_unit / self.factor
+
     def wait(self, sim_time: float) -> None:
         if self.factor <= 0.0:
             return
@@ -120,9 +125,16 @@ class Stepper:
         self.paced = sim.config.real_time_factor > 0.0
         self.next_poll = time.perf_counter()
         # Called after every C call while set, which then spans at most watch_dt of sim time
-        # (the stroke's meter, jump._StrokeMeter).
+        # (the stroke's meter, phases.StrokeMeter).
         self.watch: Optional[Callable[[], None]] = None
         self.watch_dt = math.inf  # [scaled sim time]
+        # An outside controller's period (controlled.py): called at its every start, which a
+        # C call of steps then never passes; the tick falls on the step boundary nearest it.
+        self.control: Optional[Callable[[], None]] = None
+        self.control_dt = math.inf  # [scaled sim time]
+        self.next_control = math.inf  # [scaled sim time]
+        self._control_start = 0.0  # [scaled sim time]
+        self._ticks = 0
 
     def step(self, steps: int = 1) -> None:
         """`steps` steps in one C call (which releases the GIL); then the state sample if one
@@ -140,6 +152,8 @@ class Stepper:
                 if self.paced:  # no sample before its wall-clock time
                     self.pacer.wait(now)
                 self.on_sample(self.sim.sample(self.phase))
+        if now >= self.next_control - 0.5 * self._opt.timestep:
+            self._tick()
         if self.steps >= self.next_housekeeping or now >= self.next_housekeeping_time:
             self.housekeeping()
 
@@ -157,7 +171,27 @@ class Stepper:
         if self.next_sample < math.inf:
             chunk = min(chunk, math.ceil((self.next_sample - self._data.time)
                                          / self._opt.timestep))
+        if self.next_control < math.inf:  # the step nearest the tick ends the chunk
+            chunk = min(chunk, math.ceil((self.next_control - self._data.time)
+                                         / self._opt.timestep - 0.5))
         return max(chunk, 1)
+
+    def start_control(self, tick: Callable[[], None], period: float) -> None:
+        """Call `tick` now and at the start of every `period` [scaled] of sim time from now."""
+        self.control, self.control_dt = tick, period
+        self._control_start, self._ticks = self._data.time, 0
+        self._tick()
+
+    def _tick(self) -> None:
+        """A control period starts (paced: at its wall time); the next is due one period on
+        from the previous due time, counted from the start so that no rounding piles up."""
+        if self.paced:
+            self.pacer.wait(self._data.time)
+        self.control()
+        if self._ticks == 0:  # the first may wait for a controller to come: paced from here
+            self.pacer.restart(self._data.time)
+        self._ticks += 1
+        self.next_control = self._control_start + self._ticks * self.control_dt
 
     def advance(self, most: int) -> None:
         """Up to `most` steps with nothing to watch, in one C call where it can."""
@@ -240,3 +274,18 @@ def watch_end(sim: JumpSimulation) -> float:
     IMPACT_CONTACT_TIMES of the slower of ground contact and end stop."""
     ts = sim.time_scales
     return sim.time() + IMPACT_CONTACT_TIMES * max(ts.contact, ts.stop)
+
+
+def steps_above_ground(sim: JumpSimulation) -> int:
+    """Fine steps that surely end with the foot in the air: half the soonest it could reach
+    the ground, falling at g and pulled down by the actuator's whole force on the leg alone
+    (the sim's own hold pulls it less). None under outside control: a controller may drive
+    the stroke into its lower stop in the air, whose force on the leg has no such bound."""
+    if sim.config.control == Control.EXTERNAL:
+        return 0
+    z, v = sim.leg_height(), -sim.leg_speed()  # v > 0 falling
+    if z <= 0.0:
+        return 0
+    accel = 1.0 + sim.force / sim.m_leg  # [scaled], g = 1
+    soonest = (math.sqrt(v * v + 2.0 * accel * z) - v) / accel
+    return int(0.5 * soonest / sim.dt)

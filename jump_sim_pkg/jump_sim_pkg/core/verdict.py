@@ -54,9 +54,37 @@ def _motor_checks(design: dict, tolerances: Tolerances, verdict: dict) -> list:
     if "motor" in design:
         return MOTOR_CHECKS
     for name, _, _ in MOTOR_CHECKS:
-        verdict.update({f"predicted_{name}": 0.0, f"measured_{name}": 0.0,
-                        f"{name}_rel_error": 0.0, f"{name}_tolerance": getattr(tolerances, name)})
+        _unchecked(name, tolerances, verdict)
     return []
+
+
+# Said of a run an outside controller drove: what it is judged on.
+OUTSIDE_CONTROL = ("outside control: no prediction to meet (the design's is of the sim's own "
+                   "push, catch and brake), judged on its loads alone")
+
+
+def _unchecked(name: str, tolerances: Tolerances, verdict: dict) -> None:
+    """A check that does not apply: its fields 0 (its tolerance as set)."""
+    verdict.update({f"predicted_{name}": 0.0, f"measured_{name}": 0.0,
+                    f"{name}_rel_error": 0.0, f"{name}_tolerance": getattr(tolerances, name)})
+
+
+def _checks(design: dict, result: dict, tolerances: Tolerances, verdict: dict) -> list:
+    """The checks this run is judged by: CHECKS, MOTOR_CHECKS for a motor, the landing's for
+    its landing mode; none for a run an outside controller drove. The verdict's fields of the
+    checks left out are 0."""
+    settings = result.get("settings", {})
+    checks = list(CHECKS) + _motor_checks(design, tolerances, verdict)
+    landing = settings.get("landing_mode", "none")
+    if landing in LANDING_PREDICTIONS:
+        checks.append((LANDING_CHECK[0], LANDING_PREDICTIONS[landing], LANDING_CHECK[1]))
+    else:  # no landing simulated: nothing to check, and the fields say so with zeros
+        _unchecked(LANDING_CHECK[0], tolerances, verdict)
+    if settings.get("control", "canned") == "external":
+        for name, _, _ in checks:
+            _unchecked(name, tolerances, verdict)
+        return []
+    return checks
 
 
 def relative_error(measured: float, predicted: float) -> float:
@@ -90,14 +118,10 @@ def judge(design: dict, result: dict, tolerances: Tolerances) -> dict:
     """
     verdict: dict = {"passed": True, "missing": False, "motor": "motor" in design}
     failures, figures, failed = [], [], set()
-    checks = list(CHECKS) + _motor_checks(design, tolerances, verdict)
-    landing = result.get("settings", {}).get("landing_mode", "none")
-    if landing in LANDING_PREDICTIONS:
-        checks.append((LANDING_CHECK[0], LANDING_PREDICTIONS[landing], LANDING_CHECK[1]))
-    else:  # no landing simulated: nothing to check, and the fields say so with zeros
-        verdict.update({f"predicted_{LANDING_CHECK[0]}": 0.0, f"measured_{LANDING_CHECK[0]}": 0.0,
-                        f"{LANDING_CHECK[0]}_rel_error": 0.0,
-                        f"{LANDING_CHECK[0]}_tolerance": tolerances.landing_load})
+    checks = _checks(design, result, tolerances, verdict)
+    if not checks:  # a controller outside drove it: the prediction is of the sim's own push
+        figures.append(f"{OUTSIDE_CONTROL} (measured h_max {float(result['h_max']):.6g} m, "
+                       f"jump rate {float(result['jump_rate']):.6g})")
     for name, predicted_key, measured_key in checks:
         predicted, measured = float(design[predicted_key]), float(result[measured_key])
         error = relative_error(measured, predicted)

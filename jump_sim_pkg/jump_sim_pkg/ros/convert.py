@@ -10,7 +10,7 @@ from builtin_interfaces.msg import Time
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpResult, JumpState, JumpTrajectory, JumpVerdict, SimSettings
 
-from jump_sim_pkg.core.outcome import JumpOutcome, Sample
+from jump_sim_pkg.core.outcome import CONTROL_NAMES, Control, JumpOutcome, Sample
 from jump_sim_pkg.core.report import MEASURED_KEYS, settings_report, sim_report
 
 
@@ -158,10 +158,15 @@ def result_msg(outcome: JumpOutcome, design: DesignMsg) -> JumpResult:
     return result_msg_from_report(report, design, int(outcome.landing))
 
 
+# SimSettings.lockstep of a report's settings' lockstep (under outside control)
+_LOCKSTEP = {True: SimSettings.LOCKSTEP_ON, False: SimSettings.LOCKSTEP_OFF}
+
+
 def result_msg_from_report(report: dict, design: DesignMsg, landing_mode: int = 0) -> JumpResult:
     """A JumpResult message from a run's JSON object (report.sim_report, or a sweep row's
     "sim", which for a refused design has only status, message and counts)."""
     s = report.get("settings", {})
+    control = CONTROL_NAMES.get(s.get("control", ""), Control.CANNED)
     settings = SimSettings(force_scale=s.get("force_scale", 0.0),
                            timestep=s.get("timestep", 0.0),
                            flight_timestep=s.get("flight_timestep", 0.0),
@@ -169,7 +174,11 @@ def result_msg_from_report(report: dict, design: DesignMsg, landing_mode: int = 
                            contact_stiffness=s.get("contact_stiffness", 0.0),
                            stop_stiffness=s.get("stop_stiffness", 0.0),
                            contact_damping_ratio=s.get("contact_damping_ratio", 0.0),
-                           max_sim_time=s.get("max_sim_time", 0.0))
+                           max_sim_time=s.get("max_sim_time", 0.0), control=int(control))
+    if control == Control.EXTERNAL:
+        settings.control_rate = float(s.get("control_rate", 0.0))
+        settings.lockstep = _LOCKSTEP[bool(s.get("lockstep", False))]
+        settings.command_timeout = float(s.get("command_timeout", 0.0))
     fields = {key: report[key] for key in MEASURED_KEYS if key in report}
     if fields["status"] < 0:  # a sweep's row that never ran (its Dask task failed)
         fields["status"] = JumpResult.STATUS_REJECTED  # and its message says why
@@ -190,5 +199,7 @@ def result_to_dict(result: JumpResult) -> dict:
     s = result.settings
     out["settings"] = settings_report(s.force_scale, s.timestep, s.flight_timestep,
                                       s.landing_mode, s.contact_stiffness, s.stop_stiffness,
-                                      s.contact_damping_ratio, s.max_sim_time)
+                                      s.contact_damping_ratio, s.max_sim_time,
+                                      s.control or Control.CANNED, s.control_rate,
+                                      s.lockstep == SimSettings.LOCKSTEP_ON, s.command_timeout)
     return out

@@ -25,9 +25,9 @@ from jump_msgs_defs.msg import JumpState
 from jump_sim_pkg.ros import convert
 from jump_sim_pkg.core.outcome import Sample
 from jump_sim_pkg.core.robot import RobotSpec
+from jump_sim_pkg.ros.control_link import JOINT_NAMES, joint_state
 from jump_sim_pkg.ros.markers import RobotMarkers
 
-JOINT_NAMES = ("leg_z", "stroke")  # the MuJoCo joints, in /joint_states order
 # Live messages an unpaced run holds and publishes together (LiveStreams): at the default
 # 100 Hz, some 50 ms of sim time, about 1 ms of wall time.
 LIVE_BATCH = 16  # [messages]
@@ -99,7 +99,9 @@ class LiveStreams:
     `node` is the sim node: its rate parameters and the publishers it made for these topics."""
 
     def __init__(self, node: Node, robot: RobotSpec, design_id: str, offset: float,
-                 batch: int) -> None:
+                 batch: int, joint_states: bool = True) -> None:
+        """joint_states False: a run under outside control, whose /joint_states go out at
+        its control periods (control_link.py), not on this grid."""
         rate = node.get_parameter("publish_rate").value
         joint_rate = node.get_parameter("joint_state_rate").value
         joint_period = period_of(joint_rate if joint_rate > 0.0 else rate)
@@ -114,8 +116,9 @@ class LiveStreams:
         self._streams = [self._clock]
         if rate > 0.0:
             self._streams += [Stream(node._state_pub, period_of(rate), self._state_of),
-                              Stream(node._joint_pub, joint_period, self._joint_of),
                               Stream(node._markers_pub, joint_period, self._markers.update)]
+            if joint_states:
+                self._streams.append(Stream(node._joint_pub, joint_period, self._joint_of))
         self._messages_held = 0
 
     def publish(self, sample: Sample) -> None:
@@ -148,12 +151,7 @@ class LiveStreams:
         return convert.state_msg(sample, self._state_msg.design_id, stamp, self._state_msg)
 
     def _joint_of(self, sample: Sample, stamp) -> JointState:
-        msg = self._joint_msg
-        msg.header.stamp = stamp
-        msg.position = [sample.leg_height, sample.stroke]
-        msg.velocity = [sample.leg_velocity, sample.stroke_velocity]
-        msg.effort = [sample.ground_force, sample.actuator_force]
-        return msg
+        return joint_state(sample, stamp, self._joint_msg)
 
 
 class RobotDescription:

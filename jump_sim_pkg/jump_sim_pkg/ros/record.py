@@ -160,6 +160,8 @@ class Recorder:
                 return
             self._writer.write(connection, time.time_ns(), data)
             self.counts[connection.topic] += 1
+        with self._heard_changed:
+            self._heard_changed.notify_all()
         if connection.topic == self._diagnostics:
             statuses = deserialize_message(data, DiagnosticArray).status
             with self._heard_changed:
@@ -175,6 +177,15 @@ class Recorder:
         with self._heard_changed:
             return self._heard_changed.wait_for(lambda: set(nodes) <= self._heard,
                                                 max(0.0, deadline - time.monotonic()))
+
+    def wait_counted(self, wanted: dict[str, int], timeout_sec: float) -> bool:
+        """Until the bag holds at least wanted[topic] messages on each topic (relative names
+        as the wire has them); False if timeout_sec passed first."""
+        wanted = {self._node.resolve_topic_name(topic): n for topic, n in wanted.items()}
+        with self._heard_changed:
+            return self._heard_changed.wait_for(
+                lambda: all(self.counts.get(topic, 0) >= n for topic, n in wanted.items()),
+                timeout_sec)
 
     def wait_ready(self, nodes, timeout_sec: float,
                    published=tuple(topic for topic, _, _ in TOPICS)) -> bool:

@@ -11,7 +11,6 @@ from typing import Callable, Optional
 
 import mujoco
 import rclpy
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.logging import get_logger
@@ -24,7 +23,7 @@ from visualization_msgs.msg import MarkerArray
 from jump_stack_pkg.wire import (ACTION_QOS, CLOCK_QOS, CLOCK_TOPIC, DESIGN_QOS, DESIGN_TOPIC,
                                   JOINT_STATES_QOS, JOINT_STATES_TOPIC, MARKERS_QOS,
                                   MARKERS_TOPIC, PHASE_QOS, PHASE_TOPIC, RESULT_QOS,
-                                  RESULT_TOPIC, ROBOT_DESCRIPTION_TOPIC, SIMULATE_ACTION,
+                                  RESULT_TOPIC, SIMULATE_ACTION,
                                   STATE_QOS, STATE_TOPIC, SWEEP_ID_PREFIX, TRAJECTORY_QOS,
                                   TRAJECTORY_TOPIC)
 from jump_stack_pkg import diagnostics
@@ -35,10 +34,11 @@ from jump_msgs_defs.msg import JumpResult, JumpState, JumpTrajectory, SimSetting
 
 from jump_sim_pkg.ros import convert
 from jump_sim_pkg.core import export
-from jump_sim_pkg.core.jump import Landing, Sample, SimConfig, Status, run_jump
-from jump_sim_pkg.ros.live_streams import LIVE_BATCH, LiveStreams, RobotDescription, period_of
-from jump_sim_pkg.core.outcome import MIN_REAL_TIME_FACTOR
-from jump_sim_pkg.core.outcome import LANDING_NAMES, JumpOutcome
+from jump_sim_pkg.core.jump import Sample, Status, run_jump
+from jump_sim_pkg.ros import sim_params
+from jump_sim_pkg.ros.control_link import ControlLink
+from jump_sim_pkg.ros.live_streams import LIVE_BATCH, LiveStreams, RobotDescription
+from jump_sim_pkg.core.outcome import Control, JumpOutcome
 
 # How long the action server keeps a finished goal's result for a client to fetch [s]. rclpy's
 # 900 s kept every goal of a sweep, and each goal cost the server more than the one before
@@ -53,12 +53,6 @@ MAX_QUEUED_RUNS = 500  # [goals]
 # this often in wall time, enough for a live line (jumpctl jump) or a progress bar. An
 # unpaced run, over in tens of milliseconds, sends its phase changes only.
 FEEDBACK_PERIOD = 0.1  # [s] of wall time
-
-
-def _float_param(description: str, low: float, high: float) -> ParameterDescriptor:
-    """A float parameter's descriptor: its description and the range rclpy enforces."""
-    return ParameterDescriptor(description=description, floating_point_range=[
-        FloatingPointRange(from_value=low, to_value=high)])
 
 
 @dataclasses.dataclass
@@ -83,7 +77,7 @@ class SimNode(Node):
 
     def __init__(self) -> None:
         super().__init__("sim_node")
-        self._declare_parameters()
+        sim_params.declare(self)
         self._joint_pub = self.create_publisher(JointState, JOINT_STATES_TOPIC, JOINT_STATES_QOS)
         self._state_pub = self.create_publisher(JumpState, STATE_TOPIC, STATE_QOS)
         self._phase_pub = self.create_publisher(JumpState, PHASE_TOPIC, PHASE_QOS)
@@ -91,6 +85,7 @@ class SimNode(Node):
         self._markers_pub = self.create_publisher(MarkerArray, MARKERS_TOPIC, MARKERS_QOS)
         self._description = RobotDescription(self,
                                              self.get_parameter("robot_state_publisher").value)
+        self._control = ControlLink(self, self._joint_pub)
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RESULT_QOS)
         self._trajectory_pub = self.create_publisher(JumpTrajectory, TRAJECTORY_TOPIC,
                                                      TRAJECTORY_QOS)
@@ -115,111 +110,31 @@ class SimNode(Node):
                                + ", ".join(map(self.resolve_topic_name, topics))
                                + f"; each run's URDF on {self._description.where()}")
 
-    def _declare_parameters(self) -> None:
-        """Declare the node's parameters and check their start-up values, so that a bad launch
-        file fails here rather than at the first run."""
-        self.declare_parameter("force_scale", 1.0, _float_param(
-            "the actuator delivers force_scale * F [-]", 1e-6, 1e3))
-        self.declare_parameter("timestep", 0.0, _float_param(
-            "MuJoCo timestep (Euler) on the ground and at impacts [s]; 0 = chosen from the "
-            "robot's time scales", 0.0, 1.0))
-        self.declare_parameter("flight_timestep", 0.0, _float_param(
-            "MuJoCo timestep (RK4) in free flight [s]; 0 = sqrt(l/g)/100, at most the sample "
-            "period", 0.0, 1.0))
-        self.declare_parameter("landing_mode", "brake", ParameterDescriptor(
-            description="landing model: brake (stroke as shock absorber, braked at up to F), "
-                        "locked (stroke locked, the whole robot strikes), none (stop at the apex)"))
-        self.declare_parameter("sample_rate", 1000.0, _float_param(
-            f"state samples a run takes in sim time [Hz], every one of them in its message on "
-            f"{TRAJECTORY_TOPIC}; 0 = none (no trajectory, no live streams)", 0.0, 1e6))
-        self.declare_parameter("publish_rate", 100.0, _float_param(
-            f"live {STATE_TOPIC} and {JOINT_STATES_TOPIC} rate in sim time [Hz], at most "
-            f"sample_rate; 0 = none (phase events only)", 0.0, 1e6))
-        self.declare_parameter("clock_rate", 100.0, _float_param(
-            f"{CLOCK_TOPIC} rate in sim time [Hz], at most sample_rate; 0 = with every state "
-            f"sample", 0.0, 1e6))
-        self.declare_parameter("joint_state_rate", 0.0, _float_param(
-            f"{JOINT_STATES_TOPIC} (and {MARKERS_TOPIC}) rate in sim time [Hz], at most "
-            f"sample_rate; 0 = publish_rate", 0.0, 1e6))
-        self.declare_parameter("real_time_factor", 0.0, _float_param(
-            f"0 = as fast as possible, 1 = wall-clock real time, at least "
-            f"{MIN_REAL_TIME_FACTOR:g} [-]", 0.0, 1e3))
-        self.declare_parameter("damping_ratio", 1.0, _float_param(
-            "damping ratio of the end stops, and of the ground contact without a foot (a foot's "
-            "is the design's zeta_foot) [-]; 1 = critical", 1e-3, 100.0))
-        self.declare_parameter("max_sim_time", 0.0, _float_param(
-            "sim time limit of one run [s]; 0 = from the robot's time scales", 0.0, 1e5))
-        self.declare_parameter("robot_state_publisher", "", ParameterDescriptor(
-            description=f"a robot_state_publisher node, by its name in this node's namespace, "
-                        f"that owns {ROBOT_DESCRIPTION_TOPIC}: each run's URDF is set as its "
-                        f"robot_description parameter and this node publishes none; empty: this "
-                        f"node publishes {ROBOT_DESCRIPTION_TOPIC} itself", read_only=True))
-        self.declare_parameter("auto_simulate", False, ParameterDescriptor(
-            description=f"simulate every design published on {DESIGN_TOPIC} (but a sweep's "
-                        "rows, which the sweep node has jumped)"))
-        # The values given at start-up are checked as later changes are (rclpy checks only
-        # the declared ranges of those).
-        checked = self._check_parameters([self.get_parameter(name) for name in
-                                          ("landing_mode", "real_time_factor")])
-        if not checked.successful:
-            raise ValueError(checked.reason)
-        self.add_on_set_parameters_callback(self._check_parameters)
-
     def _status(self) -> tuple[int, str, dict]:
         """Its status every second: the runs since it started, by outcome, those queued, and
         the sim clock."""
         ran = dict(self._ran)  # one copy: the worker thread counts on meanwhile
         trouble = self._description.trouble
+        refused = self._control.refused
         values = {"runs": sum(ran.values()), **ran, "queued": self._runs.qsize(),
                   "sim_clock": f"{self._sim_clock:.6f}",
-                  "robot_description": trouble or self._description.destination}
-        # a bug (the log says which), or the robot not where RViz looks for it
-        level = diagnostics.WARN if ran.get("failed") or trouble else diagnostics.OK
+                  "robot_description": trouble or self._description.destination,
+                  "commands_refused": refused}
+        # a bug (the log says which), the robot not where RViz looks for it, or a controller
+        # whose commands are not applied
+        level = (diagnostics.WARN if ran.get("failed") or trouble or refused
+                 else diagnostics.OK)
         outcomes = ", ".join(f"{n} {name}" for name, n in sorted(ran.items()))
         return level, (f"{values['runs']} runs ({outcomes or 'none yet'}), {values['queued']} "
                        f"queued, sim clock {self._sim_clock:.3f} s"
-                       + (f"; robot_description: {trouble}" if trouble else "")), values
-
-    def _check_parameters(self, params) -> SetParametersResult:
-        for param in params:
-            if (param.name == "real_time_factor"
-                    and 0.0 < param.value < MIN_REAL_TIME_FACTOR):
-                return SetParametersResult(successful=False, reason=(
-                    f"real_time_factor: 0 or at least {MIN_REAL_TIME_FACTOR:g}, "
-                    f"got {param.value!r}"))
-            if param.name == "landing_mode" and param.value not in LANDING_NAMES:
-                return SetParametersResult(successful=False, reason=(
-                    f"landing_mode: must be one of {sorted(LANDING_NAMES)}, "
-                    f"got {param.value!r}"))
-        return SetParametersResult(successful=True)
+                       + (f"; robot_description: {trouble}" if trouble else "")
+                       + (f"; {refused} commands refused, the last: "
+                          f"{self._control.last_refusal}" if refused else "")), values
 
     def shutdown(self) -> None:
         """Stop the worker (a run under way sees the context shut down and cancels)."""
         self._runs.put(None)
         self._worker.join(timeout=5.0)
-
-    # --- configuration ------------------------------------------------------------------------
-
-    def config_for(self, settings: SimSettings) -> SimConfig:
-        """The run's configuration: goal settings where given (non-zero), else parameters."""
-        def pick(goal_value: float, name: str) -> float:
-            return float(goal_value) if goal_value != 0.0 else self.get_parameter(name).value
-
-        if settings.landing_mode == SimSettings.LANDING_DEFAULT:
-            landing = LANDING_NAMES[self.get_parameter("landing_mode").value]
-        elif settings.landing_mode in {int(mode) for mode in Landing}:
-            landing = Landing(settings.landing_mode)
-        else:
-            raise ValueError(f"settings.landing_mode: unknown value {settings.landing_mode}")
-        rate = self.get_parameter("sample_rate").value
-        return SimConfig(force_scale=pick(settings.force_scale, "force_scale"),
-                         timestep=pick(settings.timestep, "timestep"),
-                         flight_timestep=pick(settings.flight_timestep, "flight_timestep"),
-                         landing=landing,
-                         max_sim_time=pick(settings.max_sim_time, "max_sim_time"),
-                         sample_period=period_of(rate),
-                         real_time_factor=self.get_parameter("real_time_factor").value,
-                         damping_ratio=self.get_parameter("damping_ratio").value)
 
     # --- running ----------------------------------------------------------------------------
 
@@ -233,16 +148,19 @@ class SimNode(Node):
         Runs on the worker thread (or, in a script of yours, any one thread at a time)."""
         try:
             robot = convert.robot_from_design(design)
-            config = self.config_for(settings)
+            config, controller = sim_params.config_for(self, settings)
             config.check()
         except (ValueError, ArithmeticError) as error:  # OverflowError: a design's magnitudes
             return self._refuse(design, error)
         offset = self._sim_clock
         design_id = design.design_id
+        external = config.control == Control.EXTERNAL
         streams = LiveStreams(self, robot, design_id, offset,
-                              LIVE_BATCH if config.real_time_factor == 0.0 else 1)
+                              LIVE_BATCH if config.real_time_factor == 0.0 else 1,
+                              joint_states=not external)
         rows: list[tuple] = []  # every sample, for the run's JumpTrajectory
-        self._description.send(export.urdf(robot))
+        urdf = export.urdf(robot)
+        self._description.send(urdf)
 
         live_feedback = feedback is not None and config.real_time_factor > 0.0
         next_feedback = time.monotonic() + FEEDBACK_PERIOD  # [s] wall time
@@ -267,7 +185,16 @@ class SimNode(Node):
             return (should_stop is not None and should_stop()) or not rclpy.ok(
                 context=self.context)
 
-        outcome = run_jump(robot, config, on_sample, on_phase, stop)
+        commands = on_control = None
+        if external:  # the controller's URDF has the force the actuator gives in this run
+            driven = dataclasses.replace(robot, force=robot.force * config.force_scale)
+            commands, on_control = self._control.run(
+                offset, export.urdf(driven) if config.force_scale != 1.0 else urdf,
+                controller, config.control_rate, config.command_timeout, stop)
+        outcome = run_jump(robot, config, on_sample, on_phase, stop, commands=commands,
+                           on_control=on_control)
+        if external:
+            self._control.end(controller)
         self._sim_clock = offset + outcome.sim_time
         streams.end(self._sim_clock)
         return self._publish_outcome(design, outcome, rows, offset, config.sample_period)

@@ -18,13 +18,15 @@ from jump_design_pkg.plain_yaml import load_plain_yaml
 from jump_stack_pkg.client import full_names, full_namespace
 from jump_stack_pkg.runtime import PARENT_PID_ENV, hold_stop_signals, release_stop_signals
 from jump_sim_pkg.core.outcome import LANDING_NAMES
-from jump_stack_pkg.wire import COMMON_PARAMETERS, NODE_PARAMETERS
+from jump_stack_pkg.wire import COMMON_PARAMETERS, NODE_NAMES, NODE_PARAMETERS
 
 NODES = {
     "design_node": "jump_design_pkg.design_node",
     "sim_node": "jump_sim_pkg.ros.sim_node",
     "monitor_node": "jump_sim_pkg.ros.monitor_node",
     "sweep_node": "jump_sim_pkg.ros.sweep_node",
+    # not one of the stack's own (NODE_NAMES): a controller for runs under outside control
+    "reference_controller": "jump_sim_pkg.ros.reference_controller",
 }
 
 
@@ -53,7 +55,7 @@ class Stack:
     """Starts nodes as child processes, in `namespace` (the root by default), and stops every
     one of them again."""
 
-    def __init__(self, nodes=tuple(NODES), params: Optional[dict[str, dict]] = None,
+    def __init__(self, nodes=NODE_NAMES, params: Optional[dict[str, dict]] = None,
                  log_file=None, namespace: str = "") -> None:
         self.nodes = list(nodes)
         self.params = params or {}
@@ -163,10 +165,10 @@ def load_params_file(path: str) -> dict[str, dict]:
     params: dict[str, dict] = {}
     for key, section in document.items():
         name = str(key).lstrip("/")
-        targets = list(NODES) if name == "**" else [name]
-        if name != "**" and name not in NODES:
+        targets = list(NODE_NAMES) if name == "**" else [name]
+        if name != "**" and name not in NODE_NAMES:
             raise ValueError(f"--params-file {path}: unknown node {key!r}; the nodes are "
-                             f"{', '.join(NODES)} (or /** for all)")
+                             f"{', '.join(NODE_NAMES)} (or /** for all)")
         values = section.get("ros__parameters") if isinstance(section, dict) else None
         if not isinstance(values, dict):
             raise ValueError(f"--params-file {path}: {key}: expected ros__parameters: {{...}}")
@@ -214,9 +216,9 @@ def parse_params(items: list[str]) -> dict[str, dict]:
     for item in items:
         node, sep, rest = item.partition(":")
         name, eq, value = rest.partition("=")
-        if not sep or not eq or node not in NODES or not name:
+        if not sep or not eq or node not in NODE_NAMES or not name:
             raise ValueError(f"--param {item!r}: expected NODE:NAME=VALUE with NODE one of "
-                             f"{', '.join(NODES)}")
+                             f"{', '.join(NODE_NAMES)}")
         params.setdefault(node, {})[name] = _typed(f"--param {item!r}", node, name, value)
     return params
 
@@ -254,10 +256,10 @@ def running_stack_nodes(timeout_sec: Optional[float] = None, namespace: str = ""
                    namespace=namespace) as probe:
         deadline = time.monotonic() + (probe_seconds() if timeout_sec is None else timeout_sec)
         while True:
-            seen = set(probe.nodes_seen(NODES))
+            seen = set(probe.nodes_seen(NODE_NAMES))
             seen |= {node for name, node in served_by.items()
                      if probe.node.count_services(name) > 0}  # servers, not clients
-            if seen == set(NODES) or time.monotonic() >= deadline:
+            if seen == set(NODE_NAMES) or time.monotonic() >= deadline:
                 return sorted(seen)
             if seen:  # a stack is there: the rest of its nodes are found soon after
                 deadline = min(deadline, time.monotonic() + NAMES_SETTLE)

@@ -114,6 +114,10 @@ class SweepNode(Node):
         s = goal.settings
         if s.landing_mode not in (SimSettings.LANDING_DEFAULT, *(int(m) for m in Landing)):
             raise Refused("settings.landing_mode", f"unknown value {s.landing_mode}")
+        if s.control not in (SimSettings.CONTROL_DEFAULT, SimSettings.CONTROL_CANNED):
+            raise Refused("settings.control", "a sweep's rows are jumped under the sim's own "
+                                              "control (canned); outside control is a sim "
+                                              "node's run (jumpctl jump --control external)")
         config = dataclasses.replace(
             sweep.DEFAULT_CONFIG, timestep=s.timestep, flight_timestep=s.flight_timestep,
             max_sim_time=s.max_sim_time,
