@@ -91,7 +91,11 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
     assert trajectory == result.trajectory
     assert trajectory.header.stamp == r.header.stamp and trajectory.sample_period == 1e-3
     times = list(trajectory.time)
-    assert 0.0 < times[0] < 1e-3 and r.sim_time - 1e-3 <= times[-1] <= r.sim_time  # steps'
+    # the run's first state (crouched, at 0), the samples on their grid (the first within a
+    # millisecond: after steps), the landing's peak load, and its last state (settled)
+    assert times[0] == 0.0 < times[1] < 1e-3 and times[-1] == pytest.approx(r.sim_time, abs=1e-12)
+    assert trajectory.phase[0] == JumpState.PHASE_CROUCHED
+    assert trajectory.phase[-1] == JumpState.PHASE_SETTLED
     assert all(abs(b - a - 1e-3) < 1.01e-3 and b > a for a, b in zip(times, times[1:]))
     assert len(times) >= 0.999 * r.sim_time / 1e-3
     start = trajectory.start.sec + 1e-9 * trajectory.start.nanosec
@@ -100,7 +104,9 @@ def test_jump_passes_and_streams_state(start_stack, stack_client):
     row = {round(start + t, 9): k for k, t in enumerate(times)}
     for state in ours:
         k = row[round(stamps[ours.index(state)], 9)]
-        assert state.phase == trajectory.phase[k]
+        # (a last state on the live grid went out in the phase it ended; the row names the
+        # phase it is: settled)
+        assert state.phase == trajectory.phase[k] or k == len(times) - 1
         for field in ("body_height", "leg_height", "com_velocity", "ground_force"):
             assert getattr(state, field) == getattr(trajectory, field)[k], field
     # both streams come from the same samples
@@ -451,15 +457,24 @@ def test_jumpctl_jump_exit_codes_json_and_render(start_stack, stack_client, tmp_
     # every sample of the run, as CSV: the rise it measured is in its CoM column
     with open(samples, newline="") as table:
         rows = list(csv.DictReader(table))
-    assert list(rows[0]) == ["time", "phase", *convert.STATE_FIELDS]
+    assert list(rows[0]) == ["time [s]", "phase", *(f"{field} [{convert.STATE_UNITS[field]}]"
+                                                  for field in convert.STATE_FIELDS)]
+    assert convert.STATE_UNITS["leg_force"] == "N" and convert.STATE_UNITS["stroke"] == "m"
     assert len(rows) >= 0.999 * report["sim"]["sim_time"] / 1e-3
-    com = [float(row["com_height"]) for row in rows]
+    times = [float(row["time [s]"]) for row in rows]
+    assert times == sorted(times) and len(set(times)) == len(times)
+    com = [float(row["com_height [m]"]) for row in rows]
     lift_off = report["sim"]["t_liftoff"]
-    at_lift_off = min(rows, key=lambda row: abs(float(row["time"]) - lift_off))
-    rise = max(com) - float(at_lift_off["com_height"])
+    at_lift_off = min(rows, key=lambda row: abs(float(row["time [s]"]) - lift_off))
+    rise = max(com) - float(at_lift_off["com_height [m]"])
     assert abs(rise / report["sim"]["h_max"] - 1.0) < 0.01, (rise, report["sim"]["h_max"])
-    assert {int(row["phase"]) for row in rows} >= {JumpState.PHASE_STROKE,
-                                                   JumpState.PHASE_FLIGHT}
+    phases = [row["phase"] for row in rows]
+    assert [p for i, p in enumerate(phases) if i == 0 or p != phases[i - 1]] == [
+        "crouched", "stroke", "flight", "landing", "settled"]
+    assert float(rows[-1]["time [s]"]) == pytest.approx(report["sim"]["t_settled"], abs=1e-9)
+    # the landing's impact is in it: its largest leg load is the one the run measured
+    loads = [float(row["leg_force [N]"]) for row in rows]
+    assert max(loads) == pytest.approx(report["sim"]["peak_leg_load_landing"], rel=1e-12)
     assert set(report) == {"design", "sim", "verdict"}
     assert report["verdict"]["passed"] is True
     assert abs(report["sim"]["h_max"] / report["design"]["h_max"] - 1.0) < 0.005

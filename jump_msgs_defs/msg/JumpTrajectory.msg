@@ -1,6 +1,8 @@
 # Every state sample of one jump, at the sim node's sample_rate of sim time, in one message
 # published when the run ends: a subscriber that misses none of these has every sample.
-# The arrays have one entry per sample, in time order; each float64 array is the JumpState
+# Between the samples on that grid, the states at each phase event (the run's last: SETTLED
+# or ENDED) and at the landing's largest leg load (an impact the grid's samples miss).
+# The arrays have one entry per state, in time order; each float64 array is the JumpState
 # field of the same name.
 std_msgs/Header header           # stamp: the sim clock at the run's end, as its JumpResult's
 string design_id

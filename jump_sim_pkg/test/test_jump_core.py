@@ -352,3 +352,13 @@ def test_a_robot_that_could_rise_more_than_a_thousand_leg_lengths_is_refused_at_
     assert time.perf_counter() - start < 1.0
     assert run_jump(robot_of(designed(0.1, 300.0, 1.9)),
                     SimConfig(landing=Landing.NONE)).status == Status.OK
+
+
+@pytest.mark.parametrize("landing", [Landing.BRAKE, Landing.LOCKED])
+def test_the_landings_largest_load_comes_with_the_state_it_was_met_in(landing):
+    out = run_jump(robot_of(designed(0.1)), SimConfig(landing=landing))
+    peak = out.landing_peak
+    assert peak is not None and peak.phase == Phase.LANDING
+    assert peak.leg_force == pytest.approx(out.peak_leg_load_landing, rel=1e-12)
+    assert out.t_touchdown <= peak.time < out.t_settled
+    assert run_jump(robot_of(designed(0.1)), SimConfig(landing=Landing.NONE)).landing_peak is None

@@ -75,16 +75,26 @@ def jump_table(report: dict) -> str:
 
 
 def write_trajectory(trajectory, path: str) -> None:
-    """A JumpTrajectory as CSV: a column per array (time, phase, then JumpState's fields,
-    SI units), a row per state sample."""
+    """A JumpTrajectory as CSV: a column per array, each header with its unit (time [s],
+    phase by name, then JumpState's fields, SI units), a row per state."""
     import csv
-    columns = [name for name, kind in trajectory.get_fields_and_field_types().items()
-               if kind.startswith("sequence")]
+    from jump_sim_pkg.ros.convert import STATE_FIELDS, STATE_UNITS
+    header = ["time [s]", "phase"] + [f"{field} [{STATE_UNITS[field]}]" for field in STATE_FIELDS]
+    names = _phase_names()
+    phases = [names.get(phase, str(phase)) for phase in trajectory.phase]
     with open(path, "w", newline="") as out:
         writer = csv.writer(out)
-        writer.writerow(columns)
-        writer.writerows(zip(*(getattr(trajectory, name) for name in columns)))
-    print(f"wrote {len(trajectory.time)} state samples to {path}", file=sys.stderr)
+        writer.writerow(header)
+        writer.writerows(zip(trajectory.time, phases,
+                             *(getattr(trajectory, field) for field in STATE_FIELDS)))
+    print(f"wrote {len(trajectory.time)} states to {path}", file=sys.stderr)
+
+
+def _phase_names() -> dict[int, str]:
+    """Each phase's value by its name (stroke, flight, ...), from the message's constants:
+    the core's Phase would cost a call its imports."""
+    return {getattr(JumpState, name): name.removeprefix("PHASE_").lower()
+            for name in dir(JumpState) if name.startswith("PHASE_")}
 
 
 class LiveLine:
@@ -96,9 +106,7 @@ class LiveLine:
     def __init__(self, out=None) -> None:
         self._out = out if out is not None else sys.stderr
         self._tty = self._out.isatty()
-        # from the message's constants: the core's Phase would cost this call its imports
-        self._names = {getattr(JumpState, name): name.removeprefix("PHASE_").lower()
-                       for name in dir(JumpState) if name.startswith("PHASE_")}
+        self._names = _phase_names()
         self._last = {JumpState.PHASE_SETTLED, JumpState.PHASE_ENDED}  # a run's last event
         self._start: Optional[float] = None  # [s] sim time of the first state heard
         self._phase: Optional[int] = None

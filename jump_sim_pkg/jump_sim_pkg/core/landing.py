@@ -55,11 +55,12 @@ class LandingRun:
         if sim.config.landing == Landing.LOCKED:
             self.lock_in_the_air()
         v_land = self.to_touchdown()
+        self.stepper.enter(Phase.LANDING)
         # That step began with the foot on the ground (step_to_ground): its forces, computed
         # from its starting state, are the impact's first, and with a damped contact, whose
         # damper takes the full striking speed at once, its largest.
-        peak = sim.leg_force()
-        self.stepper.enter(Phase.LANDING)
+        self.peak_sample = None  # the state at the landing's largest leg load
+        peak = self.peak_of(0.0)
         gain = 0.0
         if sim_brakes and sim.config.landing == Landing.BRAKE:
             # The actuator held the stroke extended at F in the air, and still presses F as the
@@ -69,6 +70,7 @@ class LandingRun:
             sim.brake_stroke(gain, hold=sim.force)
         peak = self.until_settled(peak, gain)
         out.peak_leg_load_landing = peak * sim.scale.force
+        out.landing_peak = self.peak_sample
         out.t_settled = self.stepper.seconds()
         self.stepper.enter(Phase.SETTLED)
         out.message = "jumped, landed and settled"
@@ -111,6 +113,16 @@ class LandingRun:
         z += TOUCHDOWN_DEPTH
         self.stepper.step_within(0.5 * (v + math.sqrt(v * v + 4.0 * z)) if z > 0.0 else 0.0)
 
+    def peak_of(self, peak: float) -> float:
+        """The larger of `peak` and the leg's load now [scaled]; where now's is larger, the
+        state now is kept as the landing's peak (a trajectory's samples on their grid miss
+        the impact, which is over within a fraction of a sample period)."""
+        load = self.sim.leg_force()
+        if load <= peak:
+            return peak
+        self.peak_sample = self.sim.sample(self.stepper.phase)
+        return load
+
     def until_settled(self, peak: float, gain: float) -> float:
         """Every step through the impact, then chunks, until every speed has stayed below
         SETTLED_SPEED_FRACTION of the lift-off speed for SETTLED_CONTACT_TIMES; a braked
@@ -139,7 +151,7 @@ class LandingRun:
                 if stepper.steps < next_check:  # the chunk ended at a sample
                     continue
                 next_check += CHUNK_STEPS
-            peak = max(peak, sim.leg_force())
+            peak = self.peak_of(peak)
             if abs(sim.leg_speed()) < limit and abs(sim.stroke_speed()) < limit:
                 quiet_since = sim.time() if quiet_since is None else quiet_since
                 if sim.time() - quiet_since >= quiet_needed:

@@ -8,6 +8,7 @@ import dataclasses
 import enum
 import importlib.metadata
 import math
+from typing import Optional
 
 MUJOCO_VERSION = importlib.metadata.version("mujoco")  # of the MuJoCo that runs the jumps
 # Slowest pacing a run accepts (0 aside): a thousandth of real time [-].
@@ -184,4 +185,7 @@ class JumpOutcome:
     command_timeout: float = 0.0  # [s] of wall time
     commands: int = 0  # outside control: commands applied, one a control period
     commands_clipped: int = 0  # of which beyond what the actuator gives, applied at its limit
+    # the state at the landing's largest leg load (its leg_force is peak_leg_load_landing),
+    # for a trajectory, whose samples on their grid miss the impact; None without a landing
+    landing_peak: "Optional[Sample]" = None
     mujoco_version: str = MUJOCO_VERSION

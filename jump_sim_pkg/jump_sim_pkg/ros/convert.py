@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import array
+import bisect
 import math
 import operator
 
@@ -92,8 +93,11 @@ def motor_drive_of(design: DesignMsg):
 
 
 # JumpState's float64 fields in message order; each is the Sample attribute of the same name.
-STATE_FIELDS = ("body_height", "body_velocity", "leg_height", "leg_velocity", "stroke",
-                "com_height", "com_velocity", "ground_force", "leg_force", "actuator_force")
+# JumpState's float fields, each with its unit, in message order
+STATE_UNITS = {"body_height": "m", "body_velocity": "m/s", "leg_height": "m",
+               "leg_velocity": "m/s", "stroke": "m", "com_height": "m", "com_velocity": "m/s",
+               "ground_force": "N", "leg_force": "N", "actuator_force": "N"}
+STATE_FIELDS = tuple(STATE_UNITS)
 state_values = operator.attrgetter(*STATE_FIELDS)  # a Sample's STATE_FIELDS as a tuple
 
 
@@ -117,6 +121,19 @@ _row_values = operator.attrgetter("time", "phase", *STATE_FIELDS)
 def trajectory_row(sample: Sample) -> tuple:
     """A sample as one row of a JumpTrajectory: time, phase, then STATE_FIELDS."""
     return _row_values(sample)
+
+
+def add_event_row(rows: list[tuple], sample: Sample) -> None:
+    """A state off the sample grid into a run's rows (trajectory_row()s in time order): the
+    run's first and last (phase events), or the landing's peak load's, where it belongs in
+    time; at the time of a row already there, it takes that row's place (the state is the
+    same; a phase event names the phase it begins)."""
+    row = trajectory_row(sample)
+    at = bisect.bisect_left(rows, row[0], key=operator.itemgetter(0))
+    if at < len(rows) and rows[at][0] == row[0]:
+        rows[at] = row
+    else:
+        rows.insert(at, row)
 
 
 def trajectory_msg(rows: list[tuple], design_id: str, start: Time, end: Time,

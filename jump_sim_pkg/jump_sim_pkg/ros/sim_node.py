@@ -34,7 +34,7 @@ from jump_msgs_defs.msg import JumpResult, JumpState, JumpTrajectory, SimSetting
 
 from jump_sim_pkg.ros import convert
 from jump_sim_pkg.core import export
-from jump_sim_pkg.core.jump import Sample, Status, run_jump
+from jump_sim_pkg.core.jump import Phase, Sample, Status, run_jump
 from jump_sim_pkg.ros import sim_params
 from jump_sim_pkg.ros.control_link import ControlLink
 from jump_sim_pkg.ros.live_streams import LIVE_BATCH, LiveStreams, RobotDescription
@@ -175,6 +175,8 @@ class SimNode(Node):
                                            convert.stamp(offset + sample.time)))
 
         def on_phase(sample: Sample) -> None:
+            if not rows or sample.phase >= Phase.SETTLED:  # the run's first state, its last
+                convert.add_event_row(rows, sample)
             streams.flush()  # the samples before a phase event go out before it
             state = convert.state_msg(sample, design_id, convert.stamp(offset + sample.time))
             self._phase_pub.publish(state)
@@ -185,19 +187,26 @@ class SimNode(Node):
             return (should_stop is not None and should_stop()) or not rclpy.ok(
                 context=self.context)
 
-        commands = on_control = None
-        if external:  # the controller's URDF has the force the actuator gives in this run
-            driven = dataclasses.replace(robot, force=robot.force * config.force_scale)
-            commands, on_control = self._control.run(
-                offset, export.urdf(driven) if config.force_scale != 1.0 else urdf,
-                controller, config.control_rate, config.command_timeout, stop)
+        commands, on_control = (self._outside_control(robot, config, controller, offset, urdf,
+                                                      stop) if external else (None, None))
         outcome = run_jump(robot, config, on_sample, on_phase, stop, commands=commands,
                            on_control=on_control)
         if external:
             self._control.end(controller)
         self._sim_clock = offset + outcome.sim_time
+        if outcome.landing_peak is not None and rows:
+            convert.add_event_row(rows, outcome.landing_peak)
         streams.end(self._sim_clock)
         return self._publish_outcome(design, outcome, rows, offset, config.sample_period)
+
+    def _outside_control(self, robot, config, controller: str, offset: float, urdf: str,
+                         stop: Callable[[], bool]):
+        """A run's command slot and on_control under outside control (control_link.py); the
+        controller's URDF has the force the actuator gives in this run."""
+        if config.force_scale != 1.0:
+            urdf = export.urdf(dataclasses.replace(robot, force=robot.force * config.force_scale))
+        return self._control.run(offset, urdf, controller, config.control_rate,
+                                 config.command_timeout, stop)
 
     def _refuse(self, design: DesignMsg, error: ValueError
                 ) -> tuple[JumpResult, JumpTrajectory]:
