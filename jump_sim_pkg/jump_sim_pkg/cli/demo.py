@@ -4,13 +4,12 @@ Fig. 5 by simulation, a sweep of 20 leg lengths on a local Dask cluster."""
 
 from __future__ import annotations
 
-import argparse
 import math
 import pathlib
 import sys
 
 from jump_stack_pkg.client import StackClient
-from jump_sim_pkg.cli.calls import run_jump_call, stack_for_call
+from jump_sim_pkg.cli.calls import jump_args_of, run_jump_call, stack_for_call
 
 LEG_LENGTHS = (0.01, 0.1, 1.0)  # [m]
 FIGURE_DIR = pathlib.Path("out/plots")
@@ -18,8 +17,8 @@ FIGURE_DIR = pathlib.Path("out/plots")
 
 def _jump_reports() -> list[dict]:
     """The report of the paper's design example at each of LEG_LENGTHS, from the stack."""
-    args = argparse.Namespace(jump_rate=0.92, mass_rate=1.9, force_mass_rate=0.0, set=None,
-                              force_scale=None, landing=None, sizing="paper", strict=False)
+    # every other argument of a jump as jumpctl jump leaves it when not given
+    args = jump_args_of({"jump_rate": 0.92, "mass_rate": 1.9, "leg_length": LEG_LENGTHS[0]})
     rows = []
     with StackClient("jump_demo") as client:
         with stack_for_call(client, ("design_node", "sim_node", "monitor_node"),
