@@ -32,6 +32,9 @@
   <!-- Dask distributed (sweeps) has no rosdep key: requirements.txt pins it (pip install
        "dask[distributed]"). -->
   <exec_depend>action_msgs</exec_depend>
+  <!-- The ROS simulation standard the sim node serves (ros-jazzy-simulation-interfaces); where
+       the system has none, scripts/setup.sh builds the subset in standard/. -->
+  <exec_depend>simulation_interfaces</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Set up the workspace: the system packages it needs (below), a .venv with the pinned ROS 2 Jazzy
 # wheels, MuJoCo and tools, the wheels mended for this interpreter, and a colcon build of the
-# three packages. Idempotent: each stage is skipped while its inputs are unchanged.
+# packages. Idempotent: each stage is skipped while its inputs are unchanged.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 VENV="$ROOT/.venv"
 PYTHON="${PYTHON:-python3}"
-SOURCES=(jump_msgs_defs jump_stack_pkg jump_design_pkg jump_sim_pkg)
+SOURCES=(jump_msgs_defs jump_stack_pkg jump_design_pkg jump_sim_pkg standard)
 
 # Fast path for every ./jumpctl call: set up before, and no source file, requirement or mend
 # touched since the build's stamp (an mtime check, some 10 ms; the stages below hash contents).
@@ -94,8 +94,14 @@ trap 'rm -f "$started"' EXIT
 src_hash=$( (echo "$req_hash"; find "${SOURCES[@]}" -type f \
   -not -path '*/__pycache__/*' -not -name '*.pyc' | LC_ALL=C sort | xargs sha256sum) | sha256sum | cut -c1-16)
 if [ "$(cat "$ROOT/install/.jump-stamp" 2>/dev/null)" != "$src_hash" ]; then
-  echo "setup: colcon build of the four packages (first time about" \
-    "50 s, most of it jump_msgs_defs' generated interfaces)" >&2
+  # The standard's simulation_interfaces (standard/README.md): built here only where the
+  # environment has none of its own (the PyPI wheels have none; a stock Jazzy install has it).
+  standard=()
+  if [ ! -e "$VENV/share/ament_index/resource_index/packages/simulation_interfaces" ]; then
+    standard=(--paths "$ROOT/standard/simulation_interfaces")
+  fi
+  echo "setup: colcon build of the packages (first time some 5 min on 2 cores, most of it" \
+    "the generated interfaces of jump_msgs_defs and simulation_interfaces)" >&2
   (
     export PATH="$VENV/bin:$PATH" VIRTUAL_ENV="$VENV"
     export AMENT_PREFIX_PATH="$VENV" CMAKE_PREFIX_PATH="$VENV"
@@ -104,7 +110,7 @@ if [ "$(cat "$ROOT/install/.jump-stamp" 2>/dev/null)" != "$src_hash" ]; then
     # colcon install with local_setup.* files and warns about the venv, which is a plain prefix
     # (the wheels' share/ and lib/); CMake finds the packages there through the variables above.
     export COLCON_EXTENSION_BLOCKLIST=colcon_core.prefix_path.ament
-    colcon --log-base "$ROOT/log" build --base-paths "$ROOT" --build-base "$ROOT/build" \
+    colcon --log-base "$ROOT/log" build --base-paths "$ROOT" "${standard[@]}" --build-base "$ROOT/build" \
       --install-base "$ROOT/install" --symlink-install \
       --cmake-args -DPython3_EXECUTABLE="$VENV/bin/python" -DBUILD_TESTING=OFF \
       --event-handlers console_cohesion- console_start_end+ summary+ >&2

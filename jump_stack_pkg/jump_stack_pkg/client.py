@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import threading
 import time
+import uuid
 from typing import Callable, Optional
 
 import rclpy
@@ -217,6 +218,9 @@ WATCH_PERIOD = 0.25  # [s]
 SERVER_GONE_AFTER = 3.0  # [s]
 # How long a goal request waits for the server's answer [s]; one answered later is cancelled.
 GOAL_ANSWER_WAIT = 10.0  # [s]
+# A probe of an action server's result service (ServerProbe) waits this long for its answer
+# before it asks again [s].
+PROBE_ANSWER_WAIT = 1.0  # [s]
 # Verdicts a client remembers, the oldest forgotten first: every one on the topic arrives,
 # a sweep's rows and auto mode's designs too.
 KEPT_VERDICTS = 10000  # [verdicts]
@@ -224,6 +228,40 @@ KEPT_VERDICTS = 10000  # [verdicts]
 # ENDED) may come after its result. simulate() with on_feedback waits this long for it [s].
 FEEDBACK_TAIL = 2.0  # [s]
 LAST_PHASES = (JumpState.PHASE_SETTLED, JumpState.PHASE_ENDED)
+
+
+class ServerProbe:
+    """Whether an action server has discovered this client's own readers yet, so that its
+    answer to a goal reaches us. Seen by the server only: rmw_fastrtps drops a service's
+    answer to a client whose answer reader it has not matched within 100 ms ("client will
+    not receive response"), and a goal sent the moment the client sees the server is answered
+    into nothing when the server's discovery lags (a busy machine, a server with many
+    endpoints). The probe asks the action's result service, with a plain client made after
+    the action client, about a goal that does not exist: answered (STATUS_UNKNOWN), the server
+    has matched the probe's reader, and with it every reader this node made before it, which
+    its discovery announced earlier, in order, on the same reliable channel."""
+
+    def __init__(self, client: "RosClient", action_type, action_name: str) -> None:
+        self._client, self._heard = client, False
+        self._probe = client.node.create_client(
+            action_type.Impl.GetResultService, f"{action_name}/_action/get_result",
+            qos_profile=ACTION_QOS["result_service_qos_profile"])
+
+    def heard(self, timeout_sec: float) -> bool:
+        """True once the server has answered a probe (at most timeout_sec from now)."""
+        deadline = time.monotonic() + timeout_sec
+        while not self._heard and time.monotonic() < deadline:
+            if not poll_until(self._probe.service_is_ready, deadline - time.monotonic(),
+                              self._client.context):
+                break
+            request = self._probe.srv_type.Request()
+            request.goal_id.uuid = list(uuid.uuid4().bytes)
+            future = self._probe.call_async(request)
+            wait = min(PROBE_ANSWER_WAIT, max(0.0, deadline - time.monotonic()))
+            self._heard = self._client.wait(future, wait)
+            if not self._heard:
+                self._probe.remove_pending_request(future)
+        return self._heard
 
 
 class StackClient(DesignClient):
@@ -236,11 +274,13 @@ class StackClient(DesignClient):
                          handle_signals=handle_signals)
         self._action = _SerialActionClient(self.node, SimulateJump, SIMULATE_ACTION,
                                            **ACTION_QOS)
+        self._action_probe = ServerProbe(self, SimulateJump, SIMULATE_ACTION)
         self._verdicts: dict[str, JumpVerdict] = {}
         self._verdict_arrived = threading.Condition()
         self._verdict_sub = self.node.create_subscription(JumpVerdict, VERDICT_TOPIC,
                                                           self._on_verdict, VERDICT_QOS)
         self._sweep: Optional[ActionClient] = None  # made on the first sweep()
+        self._sweep_probe: Optional[ServerProbe] = None  # with it
         self.last_sweep_goal = None  # the goal handle of the sweep under way (to cancel it)
         self.last_failure = ""  # why the last simulate() returned None
 
@@ -293,6 +333,10 @@ class StackClient(DesignClient):
                     if state.phase in LAST_PHASES:
                         ended.set()
         callback = self._guarded(on_feedback, lambda msg: msg.feedback.state)
+        if not self._action_probe.heard(GOAL_ANSWER_WAIT):
+            self.last_failure = (f"no sim node answered within {GOAL_ANSWER_WAIT:g} s "
+                                 f"(its {SIMULATE_ACTION} result service)")
+            return None
         goal_future = self._action.send_goal_async(SimulateJump.Goal(
             design=design, settings=settings, include_trajectory=include_trajectory),
             feedback_callback=callback)
@@ -384,6 +428,10 @@ class StackClient(DesignClient):
             self.last_failure = "no sweep node serves the sweep action (waited 10 s)"
             return None
         callback = self._guarded(on_feedback, lambda msg: msg.feedback)
+        if not self._sweep_probe.heard(GOAL_ANSWER_WAIT):
+            self.last_failure = (f"no sweep node answered within {GOAL_ANSWER_WAIT:g} s "
+                                 f"(its {SWEEP_ACTION} result service)")
+            return None
         goal_future = self._sweep.send_goal_async(goal, feedback_callback=callback)
         if not self._answered(goal_future, GOAL_ANSWER_WAIT):
             self.last_failure = (f"no sweep node accepted the goal within "
@@ -401,6 +449,7 @@ class StackClient(DesignClient):
         if self._sweep is None:
             self._sweep = _SerialActionClient(self.node, SimulateSweep, SWEEP_ACTION,
                                               **ACTION_QOS)
+            self._sweep_probe = ServerProbe(self, SimulateSweep, SWEEP_ACTION)
         return self._sweep
 
     def sweep_ready(self, timeout_sec: float) -> bool:

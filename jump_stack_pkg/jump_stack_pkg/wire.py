@@ -39,6 +39,15 @@ MARKERS_TOPIC, MARKERS_QOS = "jump/markers", MARKERS
 STROKE_COMMANDS_TOPIC = "stroke_effort_controller/commands"
 STROKE_COMMANDS_QOS = STROKE_COMMANDS
 
+# The ROS simulation standard's services (simulation_interfaces/srv, each by its snake_case
+# name, as other simulators serve them) and its SimulateSteps action, served by the sim node
+# (rclpy's default QoS for services).
+SIMULATION_SERVICES = {name: name for name in (
+    "get_simulator_features", "get_simulation_state", "set_simulation_state",
+    "reset_simulation", "step_simulation", "spawn_entity", "delete_entity", "get_entities",
+    "get_entity_state")}
+SIMULATE_STEPS_ACTION = "simulate_steps"
+
 # Design ids of a sweep's rows start with this: they are published on DESIGN_TOPIC with their
 # results, and a sim node in auto mode does not jump them again.
 SWEEP_ID_PREFIX = "sweep"

@@ -14,6 +14,7 @@ from jump_sim_pkg.core.simulation import JumpSimulation
 from jump_sim_pkg.core.outcome import SimConfig
 from jump_sim_pkg.core.geometry import BODY_BOX, BODY_HALF_SIZE, principal_inertias
 from jump_sim_pkg.core.robot import RobotSpec, Scale, build_spec
+from jump_sim_pkg.core.spawn import PHYSICS_FIELDS
 
 # Travel of the URDF's leg_z joint, which stands for the leg's free vertical motion (URDF has
 # no free joint of one axis without limits) [leg lengths]: far above any rise the sim takes.
@@ -43,11 +44,23 @@ def mjcf(robot: RobotSpec, config: SimConfig = SimConfig()) -> str:
     actuator `push` (ctrl = F pushes), the joints `leg_z` and `stroke` with the stroke's end
     stops, the ground contact and both of the leg's stiffness, E A / l. Every number as the
     sim has it (full precision), the bodies' inertias those of the URDF."""
+    spec = si_spec(robot, config)
+    return _in_full(spec.to_xml(), spec)
+
+
+def si_spec(robot: RobotSpec, config: SimConfig = SimConfig()) -> mujoco.MjSpec:
+    """The MJCF's MjSpec: the sim's model of the robot in SI units at its fine timestep."""
     timestep = JumpSimulation(robot, config).dt * Scale.of(robot).time  # [s]
     spec = build_spec(robot, config.force_scale, timestep, config.damping_ratio, Scale.si())
     # the masses are the design's: MJCF must not fill a body's inertial from its drawn geoms
     spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
-    return _in_full(spec.to_xml(), spec)
+    return spec
+
+
+def si_model(robot: RobotSpec) -> mujoco.MjModel:
+    """The MJCF's model, compiled: what a world steps for a robot spawned from its design or
+    its URDF (world.py), the same as for its MJCF."""
+    return si_spec(robot).compile()
 
 
 def _in_full(text: str, spec: mujoco.MjSpec) -> str:
@@ -94,12 +107,15 @@ def urdf(robot: RobotSpec, name: str = "two_mass_jumper") -> str:
     `leg_z` (world to leg, vertical) and `stroke` (leg to body, 0 to l_acc, effort F), the
     names /joint_states uses, and a `<ros2_control>` block for the stroke (an effort command;
     position, velocity and effort states). Masses, centres of mass and inertias are the MJCF's
-    (geometry.principal_inertias)."""
+    (geometry.principal_inertias). `<jump_physics>` carries what URDF has no words for (the
+    leg's axial stiffness, gravity, the foot, the motor), so that the sim can spawn this robot
+    from its URDF (spawn.py); URDF readers pass over an element they do not know."""
     l, d = robot.leg_length, robot.leg_diameter
     half = BODY_HALF_SIZE * l  # [m]
     inertias = principal_inertias(robot.leg_mass, robot.body_mass, l, d)
     cylinder = f'<cylinder radius="{_f(d / 2.0)}" length="{_f(l)}"/>'
     box = f'<box size="{" ".join(_f(2.0 * size * half) for size in BODY_BOX)}"/>'
+    physics = " ".join(f'{field}="{_f(getattr(robot, field))}"' for field in PHYSICS_FIELDS)
     return f"""<?xml version="1.0"?>
 <robot name={quoteattr(name)}>
   <link name="world"/>
@@ -132,6 +148,7 @@ def urdf(robot: RobotSpec, name: str = "two_mass_jumper") -> str:
       <state_interface name="effort"/>
     </joint>
   </ros2_control>
+  <jump_physics {physics}/>
 </robot>
 """
 

@@ -40,7 +40,7 @@ MID_STROKE_CONTACT_TIMES = 25.0  # [-]
 FLIGHT_STEPS_PER_FALL_TIME = 100.0  # [-]
 
 # MuJoCo warning names by their index in mjData.warning
-_WARNING_NAMES = {int(kind): name for name, kind in mujoco.mjtWarning.__members__.items()
+WARNING_NAMES = {int(kind): name for name, kind in mujoco.mjtWarning.__members__.items()
                   if name != "mjNWARNING"}
 
 
@@ -341,7 +341,7 @@ class JumpSimulation:
         """Raise Diverged on a MuJoCo warning or a non-finite state."""
         counts = self._warning_counts.tolist()
         if any(counts):
-            name = _WARNING_NAMES.get(next(i for i, n in enumerate(counts) if n), "unknown")
+            name = WARNING_NAMES.get(next(i for i, n in enumerate(counts) if n), "unknown")
             raise Diverged(f"MuJoCo warning {name} at t = "
                            f"{self.data.time * self.scale.time:.6g} s")
         if not all(map(math.isfinite, self.qpos.tolist() + self.qvel.tolist())):

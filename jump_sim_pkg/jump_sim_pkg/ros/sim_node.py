@@ -39,6 +39,8 @@ from jump_sim_pkg.ros import sim_params
 from jump_sim_pkg.ros.control_link import ControlLink
 from jump_sim_pkg.ros.live_streams import LIVE_BATCH, LiveStreams, RobotDescription
 from jump_sim_pkg.core.outcome import Control, JumpOutcome
+from jump_sim_pkg.core.world import SimState, World
+from jump_sim_pkg.ros.world_services import WorldServices
 
 # How long the action server keeps a finished goal's result for a client to fetch [s]. rclpy's
 # 900 s kept every goal of a sweep, and each goal cost the server more than the one before
@@ -53,6 +55,14 @@ MAX_QUEUED_RUNS = 500  # [goals]
 # this often in wall time, enough for a live line (jumpctl jump) or a progress bar. An
 # unpaced run, over in tens of milliseconds, sends its phase changes only.
 FEEDBACK_PERIOD = 0.1  # [s] of wall time
+
+
+@dataclasses.dataclass
+class _Job:
+    """Work of the world's (world_services.py) for the MuJoCo thread, and its Future."""
+
+    work: Callable[[], object]
+    done: Future
 
 
 @dataclasses.dataclass
@@ -89,9 +99,13 @@ class SimNode(Node):
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RESULT_QOS)
         self._trajectory_pub = self.create_publisher(JumpTrajectory, TRAJECTORY_TOPIC,
                                                      TRAJECTORY_QOS)
-        self._sim_clock = 0.0  # [s] sim time of all finished runs, so /clock never goes back
+        # One sim clock for the jumps and the world: a jump starts where the last run or step
+        # ended, so /clock never goes back but where ResetSimulation resets the time.
+        self._world = World(export.si_model)
+        self._jumps = 0  # jump runs queued or under way (the world is left alone meanwhile)
+        self._jumps_lock = threading.Lock()  # counted up here, down on the MuJoCo thread
 
-        self._runs: "queue.Queue[Optional[_Run]]" = queue.Queue()
+        self._runs: "queue.Queue[Optional[_Run | _Job]]" = queue.Queue()
         self._goals_open = 0  # accepted goals whose _execute has not returned
         self._ran = collections.Counter()  # runs by their Status name, and "failed" (a bug)
         diagnostics.report_every_second(self, "simulation", self._status)
@@ -104,22 +118,35 @@ class SimNode(Node):
                                     cancel_callback=lambda _: CancelResponse.ACCEPT,
                                     result_timeout=RESULT_KEPT_FOR, **ACTION_QOS)
         self.create_subscription(DesignMsg, DESIGN_TOPIC, self._on_design, DESIGN_QOS)
+        param = lambda name: lambda: self.get_parameter(name).value  # noqa: E731
+        self._world_services = WorldServices(
+            self, self._world, self._on_worker, lambda: self._jumps > 0,
+            param("control_rate"), param("real_time_factor"), self._clock_pub)
         topics = (STATE_TOPIC, PHASE_TOPIC, RESULT_TOPIC, TRAJECTORY_TOPIC, JOINT_STATES_TOPIC,
                   CLOCK_TOPIC, MARKERS_TOPIC)
         self.get_logger().info(f"serving {self.resolve_topic_name(SIMULATE_ACTION)}; publishing "
                                + ", ".join(map(self.resolve_topic_name, topics))
                                + f"; each run's URDF on {self._description.where()}")
 
+    @property
+    def _sim_clock(self) -> float:
+        """[s] the sim clock: the world's time, which every jump run and world step advances."""
+        return self._world.time
+
+    @_sim_clock.setter
+    def _sim_clock(self, value: float) -> None:
+        self._world.time = value
+
     def _status(self) -> tuple[int, str, dict]:
         """Its status every second: the runs since it started, by outcome, those queued, and
         the sim clock."""
         ran = dict(self._ran)  # one copy: the worker thread counts on meanwhile
         trouble = self._description.trouble
-        refused = self._control.refused
+        refused = self._control.refused + self._world_services.refused
         values = {"runs": sum(ran.values()), **ran, "queued": self._runs.qsize(),
                   "sim_clock": f"{self._sim_clock:.6f}",
                   "robot_description": trouble or self._description.destination,
-                  "commands_refused": refused}
+                  "commands_refused": refused, "world": self._world.state.name}
         # a bug (the log says which), the robot not where RViz looks for it, or a controller
         # whose commands are not applied
         level = (diagnostics.WARN if ran.get("failed") or trouble or refused
@@ -132,7 +159,9 @@ class SimNode(Node):
                           f"{self._control.last_refusal}" if refused else "")), values
 
     def shutdown(self) -> None:
-        """Stop the worker (a run under way sees the context shut down and cancels)."""
+        """Stop the worker (a run under way sees the context shut down and cancels; a playing
+        world pauses)."""
+        self._world_services.stop()
         self._runs.put(None)
         self._worker.join(timeout=5.0)
 
@@ -252,8 +281,13 @@ class SimNode(Node):
             goal_handle.publish_feedback(SimulateJump.Feedback(state=state))
 
         done = Future()
-        self._runs.put(_Run(goal_handle.request.design, goal_handle.request.settings, feedback,
-                            lambda: goal_handle.is_cancel_requested, done))
+        if self._world.state == SimState.PLAYING:  # the world has the MuJoCo thread
+            done.set_result(self._refuse(goal_handle.request.design, ValueError(
+                "the world is playing (simulation_interfaces); pause or stop it "
+                "(SetSimulationState) to run a jump")))
+        else:
+            self._queue(_Run(goal_handle.request.design, goal_handle.request.settings,
+                             feedback, lambda: goal_handle.is_cancel_requested, done))
         try:
             result, trajectory = await done
         except Exception as error:  # noqa: BLE001 - logged by _work; the goal says so
@@ -280,8 +314,25 @@ class SimNode(Node):
     def _on_design(self, design: DesignMsg) -> None:
         if design.design_id.startswith(SWEEP_ID_PREFIX):
             return  # a sweep's row: jumped by the sweep, its result follows on RESULT_TOPIC
-        if self.get_parameter("auto_simulate").value:
-            self._runs.put(_Run(design, SimSettings()))
+        if not self.get_parameter("auto_simulate").value:
+            return
+        if self._world.state == SimState.PLAYING:
+            self.get_logger().warning(f"design {design.design_id}: not simulated: the world "
+                                      "is playing (simulation_interfaces)",
+                                      throttle_duration_sec=5.0)
+            return
+        self._queue(_Run(design, SimSettings()))
+
+    def _queue(self, run: _Run) -> None:
+        with self._jumps_lock:
+            self._jumps += 1
+        self._runs.put(run)
+
+    def _on_worker(self, work: Callable[[], object]) -> Future:
+        """`work` run on the MuJoCo thread after what is queued: a Future of its return."""
+        done = Future()
+        self._runs.put(_Job(work, done))
+        return done
 
     def _work(self) -> None:
         """The worker thread: every queued run, in turn, until shutdown."""
@@ -289,6 +340,9 @@ class SimNode(Node):
             run = self._runs.get()
             if run is None or not rclpy.ok(context=self.context):
                 return
+            if isinstance(run, _Job):
+                self._do(run)
+                continue
             error = None
             try:
                 result = self.simulate(run.design, run.settings, run.feedback,
@@ -297,12 +351,22 @@ class SimNode(Node):
                 self.get_logger().error(f"design {run.design.design_id}: run failed: {bug!r}")
                 error = bug
             self._ran["failed" if error else Status(result[0].status).name] += 1
+            with self._jumps_lock:
+                self._jumps -= 1
             if run.done is not None:
                 if error is None:
                     run.done.set_result(result)
                 else:
                     run.done.set_exception(error)
                 self._run_over.trigger()
+
+
+    def _do(self, job: _Job) -> None:
+        try:
+            job.done.set_result(job.work())
+        except Exception as error:  # noqa: BLE001 - the caller's await raises it
+            job.done.set_exception(error)
+        self._run_over.trigger()
 
 
 def main(args=None) -> None:

@@ -1,0 +1,6 @@
+# An entity's ground truth: its pose, twist and acceleration in header.frame_id (empty: world).
+
+std_msgs/Header header
+geometry_msgs/Pose pose
+geometry_msgs/Twist twist
+geometry_msgs/Accel acceleration

@@ -1,0 +1,8 @@
+# Entities by their tags: any or all of them.
+
+string[] tags
+
+uint8 FILTER_MODE_ANY = 0
+uint8 FILTER_MODE_ALL = 1
+
+uint8 filter_mode
