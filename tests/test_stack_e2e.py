@@ -428,13 +428,15 @@ def test_a_monitor_started_during_a_run_reports_it_missing_and_judges_the_runs_b
     # That is this client's discovery of the monitor; the sim node's, which brings the kept
     # phase events over, runs on its own: the monitor says when it has them.
     assert wait_until(_monitor_awaits_a_run(stack_client))
+    # The earlier run's phase events and result reach the monitor with this run's (both
+    # kept): it judges that run from its result, and does not report it missing. Awaited
+    # before the sim node goes: the kept results come on a topic of their own, which the
+    # monitor may match after the phase events' topic (a sim node with many endpoints).
+    kept = stack_client.verdict(earlier.design_id, timeout_sec=DEADLINE)
+    assert kept is not None and kept.passed and not kept.missing, kept
     stack.processes["sim_node"].kill()
     verdict = stack_client.verdict(d.design_id, timeout_sec=DEADLINE)
     assert verdict is not None and verdict.missing and not verdict.passed, verdict
-    # The earlier run's phase events and result reached the monitor with this run's (both
-    # kept): it judged that run from its result, and did not report it missing.
-    kept = stack_client.verdict(earlier.design_id, timeout_sec=DEADLINE)
-    assert kept is not None and kept.passed and not kept.missing, kept
 
 
 def test_auto_mode_simulates_every_design(start_stack, stack_client):

@@ -214,7 +214,8 @@ class WorldServices:
                 played += self._run_steps(self._period_steps(entity)) * entity.timestep
             except Exception as error:  # noqa: BLE001 - the world pauses, the log says why
                 world.state = SimState.PAUSED
-                self._node.get_logger().error(f"world paused: {error}")
+                if self._running():  # else the node shut down under the period: nothing to say
+                    self._node.get_logger().error(f"world paused: {error}")
 
     # --- stepping ---------------------------------------------------------------------------
 
