@@ -25,8 +25,12 @@ from jump_sim_pkg.ros.control_link import JOINT_NAMES, REFUSAL_WARN_PERIOD
 
 
 def result_of(code: str, message: str = "") -> Result:
-    """The standard's Result of a code named as in Result.msg, without its RESULT_."""
-    return Result(result=getattr(Result, f"RESULT_{code}"), error_message=message)
+    """The standard's Result of a code named as in Result.msg without its RESULT_, or as
+    SpawnEntity's own codes (NAME_NOT_UNIQUE, ...)."""
+    value = getattr(SpawnEntity.Response, code, None)
+    if value is None:
+        value = getattr(Result, f"RESULT_{code}")
+    return Result(result=value, error_message=message)
 
 
 class RobotTopics:
@@ -112,46 +116,37 @@ def checked_namespace(namespace: str) -> str:
 
 class EntityCalls:
     """The standard's calls about the robot: spawn, delete, list, state, reset. `busy()` says
-    why the world may not be changed now ("" where it may)."""
+    why the world may not be changed now ("" where it may). A refusal is raised (WorldError,
+    SpawnRefused) and answered with its code by the service's wrapper (world_services.py)."""
 
     def __init__(self, node: Node, world: World, topics: RobotTopics,
                  busy: Callable[[], str]) -> None:
         self._node, self._world, self._topics, self._busy = node, world, topics, busy
 
-    def reset(self, request, response):
+    def _free(self) -> None:
+        """WorldError INCORRECT_STATE where the world may not be changed now."""
         busy = self._busy()
         if busy:
-            response.result = result_of("INCORRECT_STATE", busy)
-            return response
-        try:
-            with self._world.lock:
-                self._world.reset(int(request.scope))
-                if self._world.entity is None:
-                    self._topics.drop()
-        except WorldError as error:
-            response.result = result_of(error.code, str(error))
-            return response
+            raise WorldError("INCORRECT_STATE", busy)
+
+    def reset(self, request, response):
+        self._free()
+        with self._world.lock:
+            self._world.reset(int(request.scope))
+            if self._world.entity is None:
+                self._topics.drop()
         response.result = result_of("OK")
         return response
 
     def spawn(self, request, response):
-        busy = self._busy()
-        if busy:
-            response.result = result_of("INCORRECT_STATE", busy)
-            return response
-        try:
-            namespace = checked_namespace(request.entity_namespace)
-            pose = request.initial_pose
-            p, o = pose.pose.position, pose.pose.orientation
-            entity = self._world.spawn(
-                request.name, request.allow_renaming, request.entity_resource.uri,
-                request.entity_resource.resource_string, namespace, (p.x, p.y, p.z),
-                (o.w, o.x, o.y, o.z), pose.header.frame_id)
-        except SpawnRefused as error:
-            code = getattr(SpawnEntity.Response, error.code, None)
-            response.result = (Result(result=code, error_message=str(error)) if code
-                               else result_of(error.code, str(error)))
-            return response
+        self._free()
+        pose = request.initial_pose
+        p, o = pose.pose.position, pose.pose.orientation
+        entity = self._world.spawn(
+            request.name, request.allow_renaming, request.entity_resource.uri,
+            request.entity_resource.resource_string,
+            checked_namespace(request.entity_namespace), (p.x, p.y, p.z),
+            (o.w, o.x, o.y, o.z), pose.header.frame_id)
         with self._world.lock:
             self._topics.make(entity.namespace)
             self._topics.publish(entity)
@@ -162,17 +157,10 @@ class EntityCalls:
         return response
 
     def delete(self, request, response):
-        busy = self._busy()
-        if busy:
-            response.result = result_of("INCORRECT_STATE", busy)
-            return response
-        try:
-            with self._world.lock:
-                self._world.delete(request.entity)
-                self._topics.drop()
-        except WorldError as error:
-            response.result = result_of(error.code, str(error))
-            return response
+        self._free()
+        with self._world.lock:
+            self._world.delete(request.entity)
+            self._topics.drop()
         response.result = result_of("OK")
         return response
 
@@ -182,26 +170,16 @@ class EntityCalls:
             ("categories", filters.categories), ("tags", filters.tags.tags),
             ("bounds", filters.bounds.type != 0 or filters.bounds.points)) if given]
         if unsupported:
-            response.result = result_of("FEATURE_UNSUPPORTED", f"filters: {', '.join(unsupported)}"
-                                      ": this sim filters by name only")
-            return response
-        try:
-            response.entities = self._world.names(filters.filter)
-        except WorldError as error:
-            response.result = result_of(error.code, str(error))
-            return response
+            raise WorldError("FEATURE_UNSUPPORTED", f"filters: {', '.join(unsupported)}: this "
+                             "sim filters by name only")
+        response.entities = self._world.names(filters.filter)
         response.result = result_of("OK")
         return response
 
     def entity_state(self, request, response):
-        try:
-            with self._world.lock:
-                entity, link = self._world.find(request.entity)
-                state = entity.link_state(link)
-        except WorldError as error:
-            response.result = result_of(error.code, str(error))
-            return response
+        with self._world.lock:
+            entity, link = self._world.find(request.entity)
+            state = entity.link_state(link)
         fill_entity_state(response.state, state, self._world.time)
         response.result = result_of("OK")
         return response
-

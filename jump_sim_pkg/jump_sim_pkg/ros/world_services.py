@@ -35,6 +35,7 @@ from simulation_interfaces.srv import (DeleteEntity, GetEntities, GetEntityState
 from jump_stack_pkg.wire import SIMULATION_SERVICES, SIMULATE_STEPS_ACTION
 
 from jump_sim_pkg.core import spawn
+from jump_sim_pkg.core.spawn import SpawnRefused
 from jump_sim_pkg.core.world import SCOPE_STATE, SCOPE_TIME, SimState, World, WorldError
 from jump_sim_pkg.ros import convert
 from jump_sim_pkg.ros.world_entities import EntityCalls, RobotTopics, result_of as _result
@@ -104,13 +105,17 @@ class WorldServices:
                                     cancel_callback=lambda _: CancelResponse.ACCEPT)
 
     def _answering(self, handler: Callable) -> Callable:
-        """A service's handler that answers whatever happens: an exception (a bug, the log
-        says where) is answered OPERATION_FAILED naming it, never left unanswered (rclpy
-        would re-raise it out of the node's spin)."""
+        """A service's handler that answers whatever happens: a refusal it raises (WorldError,
+        SpawnRefused) with its code; any other exception (a bug, the log says where)
+        OPERATION_FAILED naming it, never left unanswered (rclpy would re-raise it out of the
+        node's spin)."""
         async def answer(request, response):
             try:
                 answered = handler(request, response)
                 return await answered if inspect.isawaitable(answered) else answered
+            except (WorldError, SpawnRefused) as refusal:  # the standard's code, and why
+                response.result = _result(refusal.code, str(refusal))
+                return response
             except Exception as error:  # noqa: BLE001 - answered, and logged with its trace
                 self._node.get_logger().error(f"{handler.__name__} failed: "
                                               f"{traceback.format_exc()}")
