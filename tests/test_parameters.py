@@ -7,6 +7,7 @@ import rclpy
 from rclpy.parameter import Parameter
 
 from jump_design_pkg.design_node import DesignNode
+from jump_stack_pkg.runtime import destroy_node
 from jump_stack_pkg.wire import COMMON_PARAMETERS, NODE_PARAMETERS
 from jump_sim_pkg.ros.monitor_node import MonitorNode
 from jump_sim_pkg.ros.reference_controller import ReferenceController
@@ -35,7 +36,7 @@ def test_the_table_lists_every_parameter_each_node_declares_with_its_type():
                 finally:
                     if isinstance(node, SimNode):
                         node.shutdown()
-                    node.destroy_node()
+                    destroy_node(node)
                 assert declared == {**NODE_PARAMETERS[name], **COMMON_PARAMETERS}, name
         finally:
             rclpy.try_shutdown()

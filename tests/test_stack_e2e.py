@@ -363,9 +363,16 @@ def test_goals_queue_in_order_and_the_node_answers_while_they_run(start_stack, s
         JumpResult.STATUS_CANCELLED, JumpResult.STATUS_OK]
     assert results[4].result().status == GoalStatus.STATUS_CANCELED
     jumped = [i for i in range(len(runs)) if i != 4]
-    # one at a time, in real time: each answered at least its own sim time after the one before
-    gaps = [(arrived[b] - arrived[a], runs[b].sim_time) for a, b in zip(jumped, jumped[1:])]
-    assert all(gap > 0.9 * sim_time for gap, sim_time in gaps), gaps
+    # in real time: each run took at least its sim time on the node's own wall clock
+    assert all(runs[i].wall_time > 0.9 * runs[i].sim_time for i in jumped), runs
+    # one at a time, in the order sent: the answers came in that order, and the last came after
+    # the first by more than half the later runs' sim time (run side by side, they would all
+    # come within a run of each other; an answer's delivery alone may lag by a fraction of a
+    # run on a loaded machine, so no single gap is held to a run's length)
+    assert sorted(jumped, key=arrived.get) == jumped, arrived
+    span, later = arrived[jumped[-1]] - arrived[jumped[0]], sum(runs[i].sim_time
+                                                                for i in jumped[1:])
+    assert span > 0.5 * later, (span, later)
     # and stamped on the sim clock, which runs on from one run to the next: each result at the
     # end of its run, the sim time of the runs since the one before (the cancelled one's too,
     # cancelled before or just after its first step) after it

@@ -12,6 +12,7 @@ from numpy.testing import assert_allclose
 from jump_design_pkg import model
 from jump_sim_pkg.core.jump import Landing, Phase, SimConfig, Status, run_jump
 from jump_sim_pkg.core.simulation import JumpSimulation
+from jump_sim_pkg.core.statics import stand
 from jump_sim_pkg.core.robot import (CONSTRAINT_IMPEDANCE, CONTACT_MASS_RATIO, FOOT_IMPEDANCE,
                                 GroundContact, RobotSpec)
 
@@ -326,6 +327,34 @@ def test_a_foot_pad_deflects_under_its_load_as_a_spring_and_the_hard_contact_doe
         sunk[impedance] = -float(data.qpos[0])
     assert sunk[FOOT_IMPEDANCE] == pytest.approx(mass * 1.0 / stiffness, rel=1e-3)
     assert sunk[CONSTRAINT_IMPEDANCE] < 0.02 * sunk[FOOT_IMPEDANCE]
+
+
+@pytest.mark.parametrize("l, m_hat, j_hat, foot", [(1.0, 1.9, 0.92, 0.0), (0.01, 20.0, 0.05, 0.0),
+                                                   (2.0, 0.2, 3.0, 0.0), (0.1, 1.9, 0.92, 0.1)])
+def test_the_crouch_starts_where_the_standing_robot_settles_and_stays_there(l, m_hat, j_hat, foot):
+    # The rest is computed (Newton on MuJoCo's forces), not simulated: it must be the state a
+    # long simulation of the standing robot settles to, and stepping from it must not move it;
+    # to 1e-5 of the depth, as a foot's pad stands only to that (its solver leaves the pad
+    # trembling by ~2e-6 of its deflection; the column's hard contact, by ~1e-12).
+    design = designed(l, j_hat, m_hat)
+    robot = dataclasses.replace(robot_of(design), foot_stiffness=foot * float(design.k_leg))
+    config = SimConfig(landing=Landing.NONE, sample_period=0.0)
+    settled = JumpSimulation(robot, config)
+    settled.push(False)
+    contact = settled.time_scales.contact
+    # 400 contact time constants: the foot's pad rings longer than the column's hard contact
+    mujoco.mj_step(settled.model, settled.data, nstep=math.ceil(400.0 * contact / settled.dt))
+    placed = JumpSimulation(robot, config)
+    placed.push(False)
+    stand(placed)
+    depth = abs(settled.leg_height()) + abs(settled.stroke())
+    assert depth > 0.0  # the weight presses the leg into the ground and the body onto its stop
+    assert placed.leg_height() == pytest.approx(settled.leg_height(), rel=1e-5)
+    assert placed.stroke() == pytest.approx(settled.stroke(), rel=1e-5)
+    start = (placed.leg_height(), placed.stroke())
+    mujoco.mj_step(placed.model, placed.data, nstep=math.ceil(20.0 * contact / placed.dt))
+    assert abs(placed.leg_height() - start[0]) + abs(placed.stroke() - start[1]) < 1e-5 * depth
+    assert abs(placed.leg_speed()) + abs(placed.stroke_speed()) < 1e-5 * depth / placed.dt
 
 
 def test_a_slow_paced_run_is_cancelled_at_once_and_too_slow_a_pace_is_refused():

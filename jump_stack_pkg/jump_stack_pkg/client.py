@@ -32,6 +32,7 @@ from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpState, JumpVerdict, SimSettings
 from jump_msgs_defs.srv import ComputeDesign
 
+from jump_stack_pkg.runtime import destroy_node
 from jump_stack_pkg.wire import (ACTION_QOS, DESIGN_SERVICE, SIMULATE_ACTION, SWEEP_ACTION,
                                  RESULT_TOPIC, VERDICT_QOS, VERDICT_TOPIC)
 
@@ -118,12 +119,13 @@ class RosClient:
         return future.done()
 
     def close(self) -> None:
-        """Stop the executor (and its thread), destroy the node and shut the context down."""
+        """Shut the context down, stop the executor (and its thread), and destroy the node
+        with everything it made (runtime.destroy_node)."""
         self.context.try_shutdown()
         if self._thread is not None:
             self._thread.join(timeout=2.0)
         self._executor.shutdown(timeout_sec=0.5)
-        self.node.destroy_node()
+        destroy_node(self.node)
 
     def nodes_seen(self, names) -> list[str]:
         """Which of the given node names the ROS graph shows now in this client's namespace."""

@@ -158,5 +158,23 @@ def run_node(make_node: Callable[[], Node], args=None,
         if executor is not None:
             executor.shutdown(timeout_sec=1.0)
         if node is not None:
-            node.destroy_node()
+            destroy_node(node)
         rclpy.try_shutdown()
+
+
+def destroy_node(node: Node) -> None:
+    """Destroy a node and everything it made, now, in this thread (its executor stopped).
+
+    Node.destroy_node() leaves the node's waitables (action clients and servers) to the
+    garbage collector, and its DDS endpoints alive with them. Collected later, in whatever
+    thread the collection runs in (another client's executor, holding the GIL), their
+    endpoints are deleted while Fast DDS may be delivering discovery data between the
+    process's participants: a process with several clients deadlocked so, in the middle
+    of taking an action result."""
+    # imported here, not with this module: the import starts a native thread, which would not
+    # hold the stop signals of a node started after it (StopSignals)
+    from rclpy.action import ActionClient, ActionServer
+    for waitable in list(node.waitables):
+        if isinstance(waitable, (ActionClient, ActionServer)):  # the others go with the node
+            waitable.destroy()
+    node.destroy_node()

@@ -1,6 +1,6 @@
 """The phases of a jump whose stroke an outside controller drives (SimConfig.control EXTERNAL).
 
-The sim settles the standing robot into its contact (the crouch every run starts with), then
+The sim stands the robot at rest on its contact (the crouch every run starts with), then
 hands the stroke over: from then on, at the start of every control period, the state goes out
 (on_control) and the controller's stroke force comes in (control.CommandSlot), clipped to what
 the actuator gives, held for the period. The phases no longer act; they observe and measure as

@@ -21,7 +21,7 @@ from jump_sim_pkg.core.control import CommandSlot
 from jump_sim_pkg.core.controlled import ControlledJump
 from jump_sim_pkg.core.outcome import (Control, JumpOutcome, Landing, Phase, Sample,  # noqa: F401
                                        SimConfig, Status)
-from jump_sim_pkg.core.phases import SETTLE_CONTACT_TIMES, Jump
+from jump_sim_pkg.core.phases import CROUCH_CONTACT_TIMES, Jump
 from jump_sim_pkg.core.robot import RobotSpec
 from jump_sim_pkg.core.simulation import JumpSimulation
 from jump_sim_pkg.core.landing import SETTLED_CONTACT_TIMES
@@ -90,7 +90,7 @@ def _sim_time_limit(sim: JumpSimulation, outcome: JumpOutcome) -> float:
     robot the simulation refuses up front (one that could rise too high, or whose shortest
     run would outrun MAX_STEPS)."""
     s, ts = sim.scale, sim.time_scales
-    settle_time = SETTLE_CONTACT_TIMES * ts.contact
+    crouch_time = CROUCH_CONTACT_TIMES * ts.contact
     # the height all the stroke's work could reach: an upper bound of h_max [l]; a motor's
     # body never outruns its no-load speed, which bounds it too
     h_bound = sim.force * sim.l_acc / (sim.m_body + sim.m_leg)
@@ -106,10 +106,10 @@ def _sim_time_limit(sim: JumpSimulation, outcome: JumpOutcome) -> float:
     if sim.config.max_sim_time > 0.0:
         t_end = sim.config.max_sim_time / s.time
     else:  # generous: the stroke, the highest flight, settling
-        t_end = settle_time + 20.0 * ts.stroke + 4.0 * math.sqrt(2.0 * h_bound) + 10.0
+        t_end = crouch_time + 20.0 * ts.stroke + 4.0 * math.sqrt(2.0 * h_bound) + 10.0
     outcome.max_sim_time = t_end * s.time
     # Refuse up front what could not finish within MAX_STEPS even on its shortest path.
-    shortest = ((settle_time + ts.stroke + SETTLED_CONTACT_TIMES * ts.contact) / sim.dt
+    shortest = ((crouch_time + ts.stroke + SETTLED_CONTACT_TIMES * ts.contact) / sim.dt
                 + 2.0 * math.sqrt(2.0 * h_bound) / sim.flight_dt
                 if sim.config.max_sim_time <= 0.0 else 0.0)
     if shortest > MAX_STEPS:

@@ -8,6 +8,7 @@ import math
 
 from jump_sim_pkg.core.outcome import Landing, Phase
 from jump_sim_pkg.core.simulation import Diverged
+from jump_sim_pkg.core.statics import ease_leg
 from jump_sim_pkg.core.stepper import (CHUNK_STEPS, FINE_APPROACH_CONTACT_TIMES,
                                        FLIGHT_FINE_STOP_TIMES, TOUCHDOWN_DEPTH,
                                        steps_above_ground, watch_end)
@@ -19,6 +20,12 @@ SETTLED_CONTACT_TIMES = 50.0  # [-]
 # Braking gain after touchdown, in units of (force / lift-off speed): saturates at F nearly
 # all the way down, then damps the last of the relative motion.
 BRAKE_GAIN = 50.0  # [-]
+# RK4 steps per time constant of the unsaturated brake while it slows the body (mid_braking):
+# its error on an exponential decay is (h / tau)^5 / 120 a step, 1e-5 here.
+BRAKE_TIME_STEPS = 4.0  # [-]
+# While the brake's held stretches wait for the leg to rest (until_settled), it is looked at
+# every this many steps, on a grid counted from the impact's end as every check is.
+HOLD_CHECK_STEPS = 32  # [-]
 
 
 class LandingRun:
@@ -138,19 +145,26 @@ class LandingRun:
         # sample ends a chunk too, and t_settled would move with the sample rate (by 0.2 ms,
         # 200 steps, at l = 1 cm, between 1 kHz and no samples).
         next_check = None  # [steps]
+        # The brake's held stretches (mid_braking) wait for a check that finds the leg at rest
+        # on the ground: the impact may leave it rebounding, and held in the air it would
+        # drop when let go, and strike again.
+        hold_pending = gain > 0.0
         while True:
             if sim.time() < impact_end:
                 stepper.step()
+            elif next_check is None:  # the impact is over: the brake on, and a check now
+                if gain > 0.0:
+                    sim.brake_stroke(gain, hold=sim.m_body)
+                next_check = stepper.steps
             else:
-                if next_check is None:
-                    if gain > 0.0:
-                        sim.brake_stroke(gain, hold=sim.m_body)
-                        peak = max(peak, self.mid_braking())
-                    next_check = stepper.steps + CHUNK_STEPS
                 stepper.advance(next_check - stepper.steps)
                 if stepper.steps < next_check:  # the chunk ended at a sample
                     continue
-                next_check += CHUNK_STEPS
+            if next_check is not None:  # a check: the next one CHUNK_STEPS on
+                if hold_pending and sim.leg_height() <= 0.0 and abs(sim.leg_speed()) < limit:
+                    hold_pending = False
+                    peak = max(peak, self.mid_braking(gain))
+                next_check = stepper.steps + (HOLD_CHECK_STEPS if hold_pending else CHUNK_STEPS)
             peak = self.peak_of(peak)
             if abs(sim.leg_speed()) < limit and abs(sim.stroke_speed()) < limit:
                 quiet_since = sim.time() if quiet_since is None else quiet_since
@@ -159,19 +173,41 @@ class LandingRun:
             else:
                 quiet_since = None
 
-    def mid_braking(self) -> float:
-        """RK4 with the leg held (as in mid_stroke) while the braked body is far from stopping
-        and from the lower end stop: FINE_APPROACH_CONTACT_TIMES before either, the fine steps
-        resume. The peak leg load [scaled] on the way."""
+    def mid_braking(self, gain: float) -> float:
+        """RK4 with the leg held (as in mid_stroke) while the brake alone slows the body far
+        from the lower end stop: until its speed is that of rest, or FINE_APPROACH_CONTACT_TIMES
+        before the body could reach the stop; the fine steps then resume (and see the robot
+        settle). gain: the brake's [scaled force per speed]. The peak leg load [scaled]."""
         sim = self.sim
-        if sim.mid_stroke_dt <= 0.0:
+        stroke_mass = sim.scaled.stroke_mass
+        decel = (sim.force - sim.m_body) / stroke_mass  # the brake at its most [scaled]
+        if sim.mid_stroke_dt <= 0.0 or decel <= 0.0:
             return 0.0
-        decel = sim.force / sim.m_body - 1.0  # the brake's most, against gravity [scaled]
-        q, v = sim.stroke(), -sim.stroke_speed()  # v > 0: closing the stroke
-        if decel <= 0.0 or v <= 0.0:
-            return 0.0
-        # the soonest the body may stop (the brake at its most) or reach the lower end stop
-        # (the brake holds at least its weight: no faster than it moves now)
-        end = min(v / decel, q / v)
-        end -= FINE_APPROACH_CONTACT_TIMES * sim.time_scales.contact
-        return self.stepper.held_steps(int(end / sim.mid_stroke_dt))
+        approach = FINE_APPROACH_CONTACT_TIMES * sim.time_scales.contact
+        rest = SETTLED_SPEED_FRACTION * self.v_liftoff
+        # Closing faster than this, the brake (its weight's hold and the damping) gives its
+        # most, F; slower, it is a damper alone, of time constant tau with the leg held.
+        saturated_above = (sim.force - sim.m_body) / gain  # [scaled]
+        tau = stroke_mass / gain  # [scaled]
+        peak, held = 0.0, False
+        while True:
+            q, v = sim.stroke(), -sim.stroke_speed()  # v > 0: closing the stroke
+            if v <= rest:
+                break
+            # at constant deceleration until the brake lets go, then an exponential decay,
+            # which RK4 follows at steps of a fraction of tau, to 1/e of rest's speed (the
+            # stretches' last step falls short of their end by up to one)
+            saturated = max(v - saturated_above, 0.0) / decel
+            left, dt = saturated, sim.mid_stroke_dt
+            if saturated < 2.0 * dt:
+                left += tau * (math.log(min(v, saturated_above) / rest) + 1.0)
+                dt = min(dt, tau / BRAKE_TIME_STEPS)
+            # the body slows: it reaches the stop later than at its speed now
+            count = int(min(left, q / v - approach) / dt)
+            if count < 2:
+                break
+            peak = max(peak, self.stepper.held_steps(count, dt))
+            held = True
+        if held:  # the brake carries less than when the leg was held: its contact eases
+            ease_leg(sim)
+        return peak

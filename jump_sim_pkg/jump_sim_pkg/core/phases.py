@@ -9,12 +9,15 @@ import math
 from jump_sim_pkg.core.outcome import JumpOutcome, Landing, Phase, Status
 from jump_sim_pkg.core.simulation import Diverged, JumpSimulation
 from jump_sim_pkg.core.landing import LandingRun
-from jump_sim_pkg.core.stepper import (FINE_APPROACH_CONTACT_TIMES, FLIGHT_FINE_STOP_TIMES,
+from jump_sim_pkg.core.statics import stand
+from jump_sim_pkg.core.stepper import (FINE_APPROACH_CONTACT_TIMES, LIFTOFF_FINE_STOP_TIMES,
                                        TOUCHDOWN_DEPTH, Cancelled, RunLimit, Stepper,
                                        steps_above_ground, watch_end)
 
-# Crouched settling before the actuator starts, in ground-contact time constants.
-SETTLE_CONTACT_TIMES = 60.0  # [-]
+# The crouch: the robot placed at rest on its contacts (statics.stand) stands still this
+# many ground-contact time constants before the push: its first state samples show it at rest,
+# and a rest that was not one would show as motion before the stroke.
+CROUCH_CONTACT_TIMES = 2.0  # [-]
 # A motor's power F v peaks inside the stroke (at half its no-load speed), between steps the
 # jump need not read: during a motor's push the state is read at least this many times per
 # stroke time (TimeScales.stroke), so that the largest reading is within ~1e-4 of the peak.
@@ -50,7 +53,7 @@ class Jump:
         self.sim = sim
         self.out = outcome
         self.stepper = Stepper(sim, outcome, t_end, on_sample, on_phase, should_stop)
-        self.settle_time = SETTLE_CONTACT_TIMES * sim.time_scales.contact
+        self.crouch_time = CROUCH_CONTACT_TIMES * sim.time_scales.contact
         self.coarse_flight = False  # flight() went over to the coarse steps
 
     def run_to_end(self) -> None:
@@ -100,11 +103,13 @@ class Jump:
         LandingRun(self).land()
 
     def crouch(self) -> None:
+        """At rest on the ground, the actuator off, for crouch_time."""
         sim = self.sim
-        self.stepper.enter(Phase.CROUCHED)
         sim.push(False)
-        while sim.time() < self.settle_time:
-            self.stepper.advance(math.ceil((self.settle_time - sim.time()) / sim.dt))
+        stand(sim)
+        self.stepper.enter(Phase.CROUCHED)
+        while sim.time() < self.crouch_time:
+            self.stepper.advance(math.ceil((self.crouch_time - sim.time()) / sim.dt))
         sim.check_finite()
 
     # --- the stroke ------------------------------------------------------------------------
@@ -272,7 +277,7 @@ class Jump:
         sim.use_fine_rk4()
         if sim.config.landing != Landing.NONE:
             sim.set_contact(stroke_held=sim.config.landing == Landing.LOCKED)
-        coarse_from = sim.time() + FLIGHT_FINE_STOP_TIMES * sim.time_scales.stop
+        coarse_from = sim.time() + LIFTOFF_FINE_STOP_TIMES * sim.time_scales.stop
         coarse = False
         z, v = sim.com()
         while True:

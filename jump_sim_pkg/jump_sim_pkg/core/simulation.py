@@ -231,6 +231,17 @@ class JumpSimulation:
         else:
             self.ctrl[self._push] = self.force if on else 0.0
 
+    def place(self, leg_height: float, stroke: Optional[float] = None) -> tuple[float, float]:
+        """The foot put at leg_height [l], still, and where `stroke` is given the body at that
+        stroke [l], still too; the accelerations of leg_z and stroke there [g], MuJoCo's
+        forward dynamics (statics.py finds a rest with them)."""
+        self.qpos[self.leg_q], self.qvel[self.leg_v] = leg_height, 0.0
+        if stroke is not None:
+            self.qpos[self.stroke_q], self.qvel[self.stroke_v] = stroke, 0.0
+        mujoco.mj_forward(self.model, self.data)
+        qacc = self.data.qacc
+        return float(qacc[self.leg_v]), float(qacc[self.stroke_v])
+
     def take_commands(self) -> None:
         """The stroke handed to an outside controller (controlled.py): the brake off, `push`
         at no force until the first command; a motor's back-EMF on (command_stroke)."""
@@ -316,12 +327,13 @@ class JumpSimulation:
         self.model.eq_data[self._lock][0] = self.stroke() if at is None else at
         self.data.eq_active[self._lock] = 1
 
-    def hold_leg(self) -> None:
-        """Hold the leg where it is (the equality `hold`), with RK4 steps of mid_stroke_dt."""
+    def hold_leg(self, dt: Optional[float] = None) -> None:
+        """Hold the leg where it is (the equality `hold`), with RK4 steps of dt [scaled], or of
+        mid_stroke_dt."""
         self.model.eq_data[self._hold][0] = float(self.qpos[self.leg_q])
         self.data.eq_active[self._hold] = 1
         self.model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
-        self.model.opt.timestep = self.mid_stroke_dt
+        self.model.opt.timestep = self.mid_stroke_dt if dt is None else dt
 
     def release_leg(self) -> None:
         """The leg back on the ground contact alone, with the fine Euler steps, where the

@@ -41,11 +41,16 @@ IMPACT_CONTACT_TIMES = 20.0  # [-]
 # stop strikes. The stroke's first steps (its largest load) and the catch are fine steps
 # throughout.
 FINE_APPROACH_CONTACT_TIMES = 40.0  # [-]
-# Free flight is stepped with RK4 at a coarse timestep (simulation.FLIGHT_STEPS_PER_FALL_TIME),
-# with fine steps after lift-off and before touchdown for this long, in end-stop time
-# constants: the catch rings out before the step coarsens, and the stiff stop settles again
-# before the foot lands.
+# Free flight is stepped with RK4 at a coarse timestep (simulation.FLIGHT_STEPS_PER_FALL_TIME).
+# Before touchdown, fine steps for this long, in end-stop time constants: the stiff stop settles
+# again before the foot lands.
 FLIGHT_FINE_STOP_TIMES = 40.0  # [-]
+# After lift-off, fine steps while the catch rings out for this long [end-stop time constants],
+# to some 5e-4 of its swing (the stop is critically damped); the coarse flight's lock takes
+# what is left of it, an internal motion that does not move the centre of mass: h_max is the
+# same to 1e-11 whether the coarse steps start at once or after 40 (bench_sweep's 80 designs),
+# the braked landing's loads to 1e-5.
+LIFTOFF_FINE_STOP_TIMES = 10.0  # [-]
 
 
 class Cancelled(Exception):
@@ -208,15 +213,16 @@ class Stepper:
         else:
             self.step()
 
-    def held_steps(self, count: int) -> float:
-        """`count` RK4 steps of mid_stroke_dt with the leg held (none if fewer than 2), in
-        chunks that samples may cut: the count is fixed before, so what the run measures does
-        not depend on the sample rate. The peak leg load [scaled] on the way."""
+    def held_steps(self, count: int, dt: Optional[float] = None) -> float:
+        """`count` RK4 steps of dt [scaled] (or of mid_stroke_dt) with the leg held (none if
+        fewer than 2), in chunks that samples may cut: the count is fixed before, so what the
+        run measures does not depend on the sample rate. The peak leg load [scaled] on the
+        way."""
         sim = self.sim
         peak = 0.0
         if count < 2:
             return peak
-        sim.hold_leg()
+        sim.hold_leg(dt)
         end = self.steps + count
         while self.steps < end:
             self.step(self.chunk_size(end - self.steps))

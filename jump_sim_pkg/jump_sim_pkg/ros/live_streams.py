@@ -33,7 +33,8 @@ from jump_sim_pkg.ros.markers import RobotMarkers
 LIVE_BATCH = 16  # [messages]
 # How often a run's URDF held for a robot_state_publisher not yet discovered is offered again.
 DESCRIBER_RETRY = 1.0  # [s]
-# How long a robot_state_publisher may leave a URDF unanswered before the sim node says so [s].
+# How long a robot_state_publisher may leave a URDF unanswered before the sim node says so and
+# offers it again: a server that has only just discovered its client may drop the answer.
 DESCRIBER_ANSWER_WAIT = 5.0  # [s]
 
 
@@ -163,14 +164,16 @@ class RobotDescription:
     One request at a time, in the order of the runs. A URDF is held while the describer is not
     yet discovered (a launch starts them all at once) or still answering the one before, and
     offered again every DESCRIBER_RETRY; a request left unanswered DESCRIBER_ANSWER_WAIT is
-    given up. `trouble` says why the last run's robot did not reach the describer."""
+    given up and its URDF held again, unless a newer run's is. `trouble` says why the last
+    run's robot did not reach the describer."""
 
     def __init__(self, node: Node, describer: str) -> None:
         self._node = node
         self._describer = describer
         self.trouble = ""
         self._held: Optional[str] = None  # a URDF the describer has not got yet
-        self._asked: Optional[tuple[Future, float]] = None  # the request out, and when [s]
+        # the request out, when [s], and the URDF it carries
+        self._asked: Optional[tuple[Future, float, str]] = None
         # taken on the worker thread (a run starts) and the executor's (the retry timer, an
         # answer); reentrant, as a done callback may come at once
         self._lock = threading.RLock()
@@ -205,17 +208,20 @@ class RobotDescription:
 
     def _offer(self) -> None:
         """Hand the URDF held on to the describer, where its service is there and no request
-        is out; give up on a request left unanswered for DESCRIBER_ANSWER_WAIT."""
+        is out; a request left unanswered for DESCRIBER_ANSWER_WAIT is given up and its URDF
+        offered again (now, or at the next retry if the service is gone)."""
         with self._lock:
             if self._asked is not None:
-                future, asked = self._asked
+                future, asked, urdf = self._asked
                 if future.done():
                     self._asked = None
                 elif time.monotonic() - asked > DESCRIBER_ANSWER_WAIT:
                     self._client.remove_pending_request(future)
                     self._asked = None
+                    if self._held is None:
+                        self._held = urdf
                     self.trouble = (f"{self._describer} did not answer within "
-                                    f"{DESCRIBER_ANSWER_WAIT:g} s")
+                                    f"{DESCRIBER_ANSWER_WAIT:g} s; offered again")
             if self._held is None or self._asked is not None:
                 return  # nothing to send, or the next goes when this request is answered
             if not self._client.service_is_ready():
@@ -224,8 +230,8 @@ class RobotDescription:
                 return
             future = self._client.call_async(SetParameters.Request(parameters=[
                 Parameter("robot_description", value=self._held).to_parameter_msg()]))
+            self._asked = (future, time.monotonic(), self._held)
             self._held = None
-            self._asked = (future, time.monotonic())
             future.add_done_callback(self._on_answer)
 
     def _on_answer(self, future) -> None:
