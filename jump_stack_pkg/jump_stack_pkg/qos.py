@@ -13,6 +13,12 @@ def _reliable(depth: int, durability: DurabilityPolicy) -> QoSProfile:
 # The last design: a monitor or sim that starts late still receives it.
 LATCHED_DESIGN = _reliable(1, DurabilityPolicy.TRANSIENT_LOCAL)
 
+# The designs of a sweep's rows, on the same topic: they come as fast as rows finish (a few
+# milliseconds apart), faster than a reader takes each; a writer keeping only the last
+# replaces one that a reliable reader has not had yet. Kept as the rows' results are. A
+# reader of LATCHED_DESIGN still matches, and receives the last.
+KEPT_DESIGNS = _reliable(50, DurabilityPolicy.TRANSIENT_LOCAL)
+
 # Diagnostics: every one matters, none may be dropped.
 RELIABLE_EVENTS = _reliable(50, DurabilityPolicy.VOLATILE)
 

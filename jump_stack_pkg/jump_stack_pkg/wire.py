@@ -6,9 +6,9 @@ two stacks run side by side under two namespaces (`jumpctl up --namespace`, the 
 `namespace`). `/clock` and `/diagnostics` stay absolute, as ROS has them: one clock that
 `use_sim_time` nodes follow, one diagnostics topic that an aggregator reads."""
 
-from jump_stack_pkg.qos import (ACTION_REQUESTS, JOINT_STATES, KEPT_RESULTS, KEPT_TRAJECTORIES,
-                                 KEPT_VERDICTS, LATCHED_DESIGN, MARKERS, PHASE_EVENTS,
-                                 RELIABLE_EVENTS, SENSOR_STATE, STROKE_COMMANDS)
+from jump_stack_pkg.qos import (ACTION_REQUESTS, JOINT_STATES, KEPT_DESIGNS, KEPT_RESULTS,
+                                 KEPT_TRAJECTORIES, KEPT_VERDICTS, LATCHED_DESIGN, MARKERS,
+                                 PHASE_EVENTS, RELIABLE_EVENTS, SENSOR_STATE, STROKE_COMMANDS)
 
 # The service (rclpy's default QoS for services) and the actions.
 DESIGN_SERVICE = "jump/compute_design"  # jump_msgs_defs/srv/ComputeDesign
@@ -21,6 +21,7 @@ ACTION_QOS = {f"{kind}_service_qos_profile": ACTION_REQUESTS
 
 # Topics, each with the QoS its publishers use and its subscribers must match.
 DESIGN_TOPIC, DESIGN_QOS = "jump/design", LATCHED_DESIGN  # msg/Design
+SWEEP_DESIGN_QOS = KEPT_DESIGNS  # the sweep node's writer on DESIGN_TOPIC: every row's design
 STATE_TOPIC, STATE_QOS = "jump/state", SENSOR_STATE  # msg/JumpState
 PHASE_TOPIC, PHASE_QOS = "jump/phase", PHASE_EVENTS  # msg/JumpState at phase changes
 RESULT_TOPIC, RESULT_QOS = "jump/result", KEPT_RESULTS  # msg/JumpResult

@@ -44,8 +44,9 @@ class LandingRun:
         sim = self.sim
         margin = FLIGHT_FINE_STOP_TIMES * sim.time_scales.stop + sim.flight_dt
         coarse = self.coarse_flight
-        while coarse and sim.time_to_touchdown() > margin:
-            self.stepper.flight_step()
+        # the stroke locked, the robot falls as one body: its touchdown is foreseen exactly
+        while coarse and (left := sim.time_to_touchdown() - margin) > 0.0:
+            self.stepper.flight_step(max(int(left / sim.timestep()), 1))
             if sim.ground_force() > 0.0:
                 raise Diverged("the foot reached the ground within one flight step")
         sim.use_flight_steps(False)
@@ -136,42 +137,44 @@ class LandingRun:
         landing (gain > 0) holds the body's weight after the impact. The peak leg load
         [scaled] of the landing."""
         sim, stepper = self.sim, self.stepper
-        limit = SETTLED_SPEED_FRACTION * self.v_liftoff
+        self.peak, self.quiet_since = peak, None
+        self.rest_speed = SETTLED_SPEED_FRACTION * self.v_liftoff
         quiet_needed = SETTLED_CONTACT_TIMES * sim.time_scales.contact
         impact_end = watch_end(self.sim)
-        quiet_since = None
+        while sim.time() < impact_end:  # every step read, in one loop
+            stepper.watched_steps(math.ceil((impact_end - sim.time()) / sim.dt), self.look)
+        if gain > 0.0:
+            sim.brake_stroke(gain, hold=sim.m_body)
         # After the impact the load and the quiet are checked every CHUNK_STEPS steps,
         # on a grid counted from the impact's end, not wherever a chunk happens to end: a state
         # sample ends a chunk too, and t_settled would move with the sample rate (by 0.2 ms,
         # 200 steps, at l = 1 cm, between 1 kHz and no samples).
-        next_check = None  # [steps]
         # The brake's held stretches (mid_braking) wait for a check that finds the leg at rest
         # on the ground: the impact may leave it rebounding, and held in the air it would
         # drop when let go, and strike again.
         hold_pending = gain > 0.0
-        while True:
-            if sim.time() < impact_end:
-                stepper.step()
-            elif next_check is None:  # the impact is over: the brake on, and a check now
-                if gain > 0.0:
-                    sim.brake_stroke(gain, hold=sim.m_body)
-                next_check = stepper.steps
-            else:
+        while True:  # a check
+            if (hold_pending and sim.leg_height() <= 0.0
+                    and abs(sim.leg_speed()) < self.rest_speed):
+                hold_pending = False
+                self.peak = max(self.peak, self.mid_braking(gain))
+            next_check = stepper.steps + (HOLD_CHECK_STEPS if hold_pending else CHUNK_STEPS)
+            self.look()
+            if self.quiet_since is not None and sim.time() - self.quiet_since >= quiet_needed:
+                return self.peak
+            while stepper.steps < next_check:  # in chunks that samples may cut
                 stepper.advance(next_check - stepper.steps)
-                if stepper.steps < next_check:  # the chunk ended at a sample
-                    continue
-            if next_check is not None:  # a check: the next one CHUNK_STEPS on
-                if hold_pending and sim.leg_height() <= 0.0 and abs(sim.leg_speed()) < limit:
-                    hold_pending = False
-                    peak = max(peak, self.mid_braking(gain))
-                next_check = stepper.steps + (HOLD_CHECK_STEPS if hold_pending else CHUNK_STEPS)
-            peak = self.peak_of(peak)
-            if abs(sim.leg_speed()) < limit and abs(sim.stroke_speed()) < limit:
-                quiet_since = sim.time() if quiet_since is None else quiet_since
-                if sim.time() - quiet_since >= quiet_needed:
-                    return peak
-            else:
-                quiet_since = None
+
+    def look(self) -> None:
+        """After a step of the landing: its load's peak (peak_of), and since when every speed
+        has stayed below that of rest."""
+        sim = self.sim
+        self.peak = self.peak_of(self.peak)
+        if abs(sim.leg_speed()) < self.rest_speed and abs(sim.stroke_speed()) < self.rest_speed:
+            if self.quiet_since is None:
+                self.quiet_since = sim.time()
+        else:
+            self.quiet_since = None
 
     def mid_braking(self, gain: float) -> float:
         """RK4 with the leg held (as in mid_stroke) while the brake alone slows the body far
@@ -184,7 +187,6 @@ class LandingRun:
         if sim.mid_stroke_dt <= 0.0 or decel <= 0.0:
             return 0.0
         approach = FINE_APPROACH_CONTACT_TIMES * sim.time_scales.contact
-        rest = SETTLED_SPEED_FRACTION * self.v_liftoff
         # Closing faster than this, the brake (its weight's hold and the damping) gives its
         # most, F; slower, it is a damper alone, of time constant tau with the leg held.
         saturated_above = (sim.force - sim.m_body) / gain  # [scaled]
@@ -192,7 +194,7 @@ class LandingRun:
         peak, held = 0.0, False
         while True:
             q, v = sim.stroke(), -sim.stroke_speed()  # v > 0: closing the stroke
-            if v <= rest:
+            if v <= self.rest_speed:
                 break
             # at constant deceleration until the brake lets go, then an exponential decay,
             # which RK4 follows at steps of a fraction of tau, to 1/e of rest's speed (the
@@ -200,7 +202,7 @@ class LandingRun:
             saturated = max(v - saturated_above, 0.0) / decel
             left, dt = saturated, sim.mid_stroke_dt
             if saturated < 2.0 * dt:
-                left += tau * (math.log(min(v, saturated_above) / rest) + 1.0)
+                left += tau * (math.log(min(v, saturated_above) / self.rest_speed) + 1.0)
                 dt = min(dt, tau / BRAKE_TIME_STEPS)
             # the body slows: it reaches the stop later than at its speed now
             count = int(min(left, q / v - approach) / dt)

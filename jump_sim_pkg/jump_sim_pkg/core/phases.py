@@ -39,6 +39,20 @@ class StrokeMeter:
         self.power = max(self.power, force * self.sim.stroke_speed())
 
 
+class LoadMeter:
+    """The largest compressive load in the leg column [scaled], read after the steps a phase
+    watches (Stepper.watched_steps reads it after every one)."""
+
+    def __init__(self, sim: JumpSimulation, peak: float = 0.0) -> None:
+        self.sim = sim
+        self.peak = peak
+
+    def read(self) -> None:
+        load = self.sim.leg_force()
+        if load > self.peak:
+            self.peak = load
+
+
 class Jump:
     """The phases of one run (scaled units inside, SI in the outcome): what the robot does,
     told to the Stepper that advances it, seen through the simulation's named readouts."""
@@ -165,21 +179,26 @@ class Jump:
         if sim.mid_stroke_dt > 0.0:
             peak = self.mid_stroke(transient_end)
             transient_end = watch_end(self.sim)  # the contact takes the load back, step by step
+        meter = LoadMeter(sim, peak)
         while True:
-            # Chunks in C while the stop is surely out of reach; the last steps before the
-            # catch one by one.
-            chunk = (stepper.chunk_size(self.steps_short_of_stop())
-                     if sim.time() >= transient_end else 1)
-            if chunk >= 2:
-                stepper.step(chunk)
-                peak = max(peak, sim.leg_force())
+            # While the stop is surely out of reach: chunks in C, or in the transient every
+            # step read in one loop; the last steps before the catch one by one.
+            short = self.steps_short_of_stop()
+            if sim.time() < transient_end:
+                most = min(short, math.ceil((transient_end - sim.time()) / sim.dt))
+                if most >= 2:
+                    stepper.watched_steps(most, meter.read)
+                    continue
+            elif stepper.chunk_size(short) >= 2:
+                stepper.step(stepper.chunk_size(short))
+                meter.read()
                 continue
             q_prev, v_prev, t_prev = sim.stroke(), sim.body_speed(), sim.time()
             self.step_to_stop(stroke_accel)
-            peak = max(peak, sim.leg_force())
+            meter.read()
             if sim.stroke() >= sim.l_acc:
                 self.catch_between(q_prev, v_prev, t_prev)
-                return peak
+                return meter.peak
 
     def catch_between(self, q_prev: float, v_prev: float, t_prev: float) -> None:
         """The stroke reached l_acc within the last step, which began at stroke q_prev, body
@@ -236,13 +255,17 @@ class Jump:
                 return gap / v - approach if v > 0.0 else math.inf
             return (math.sqrt(v * v + 2.0 * accel * max(gap, 0.0)) - v) / accel - approach
 
-        peak = 0.0
+        meter = LoadMeter(sim)
         # A stroke shorter than its transient and the approach: to_catch() takes it there.
+        # Every step read, in stretches of at most half the time left (it shrinks by about a
+        # step a step: the stroke accelerates at most at the bound).
         while sim.time() < transient_end:
-            if time_left() <= 0.0:
-                return peak
-            self.stepper.step()
-            peak = max(peak, sim.leg_force())
+            left = time_left()
+            if left <= 0.0:
+                return meter.peak
+            self.stepper.watched_steps(min(math.ceil((transient_end - sim.time()) / sim.dt),
+                                           max(int(0.5 * left / sim.dt), 1)), meter.read)
+        peak = meter.peak
         # At a constant force the first stretch reaches the approach; a motor's force falls
         # with speed, so the stroke takes longer than time_left() says and the stretches go on
         # while it says more than one step is left.
@@ -296,13 +319,14 @@ class Jump:
                 coarse = self.coarse_flight = True
             dt = sim.timestep()
             z_prev, v_prev = z, v
-            if coarse:
-                self.stepper.flight_step()
-            else:  # half the time left to the apex in one C call (the CoM slows at g, 1 in
-                # scaled units: v of it is left), so that the last steps are taken one by one;
-                # so are those that might bring the foot down, and the last before the coarse
-                # steps, which the step-by-step check of the time has always ended
-                most = min(int(0.5 * v / dt), steps_above_ground(sim))
+            # Half the time left to the apex in one C call (the CoM slows at g, 1 in scaled
+            # units: v of it is left), so that the last steps are taken one by one.
+            most = int(0.5 * v / dt)
+            if coarse:  # the stroke locked: the foot rises with the CoM until the apex
+                self.stepper.flight_step(max(most, 1))
+            else:  # so are those that might bring the foot down, and the last before the
+                # coarse steps, which the step-by-step check of the time has always ended
+                most = min(most, steps_above_ground(sim))
                 if self.COARSE_FLIGHT:
                     most = min(most, math.ceil((coarse_from - sim.time()) / dt) - 1)
                 self.stepper.advance(max(most, 1))

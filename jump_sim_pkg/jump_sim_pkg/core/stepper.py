@@ -162,10 +162,26 @@ class Stepper:
         if self.steps >= self.next_housekeeping or now >= self.next_housekeeping_time:
             self.housekeeping()
 
-    def flight_step(self) -> None:
-        """One step counted as a coarse flight step too."""
+    def watched_steps(self, most: int, read: Callable[[], None]) -> None:
+        """Up to `most` single steps (chunk_size's count), `read` after each (and the watch),
+        in one loop with nothing else in it: the state sample, control tick and periodic
+        checks that fall due come after its last step, as after a chunk in C."""
+        count = self.chunk_size(most)
+        model, data, watch = self._model, self._data, self.watch
+        for _ in range(count - 1):
+            mujoco.mj_step(model, data)
+            if watch is not None:
+                watch()
+            read()
+        self.steps += count - 1
         self.step()
-        self.flight_steps += 1
+        read()
+
+    def flight_step(self, most: int = 1) -> None:
+        """Up to `most` steps in one C call (chunk_size), counted as coarse flight steps too."""
+        steps = self.chunk_size(most)
+        self.step(steps)
+        self.flight_steps += steps
 
     def chunk_size(self, most: int) -> int:
         """How many steps may go in one C call: at most `most` and CHUNK_STEPS, ending with the

@@ -17,6 +17,7 @@ import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
@@ -26,6 +27,8 @@ from visualization_msgs.msg import MarkerArray
 from jump_stack_pkg import wire
 from jump_msgs_defs.msg import Design, JumpResult, JumpState, JumpTrajectory, JumpVerdict
 
+# Messages a recording's subscription of each topic keeps at least (reader_qos).
+RECORD_DEPTH = 100  # [messages]
 # Every topic of the stack a recording keeps: (topic, message type, QoS of its publishers).
 TOPICS = (
     (wire.DESIGN_TOPIC, Design, wire.DESIGN_QOS),
@@ -65,6 +68,14 @@ def offered_qos(profile):
                liveliness=QosLiveliness(int(profile.liveliness)),
                liveliness_lease_duration=time_of(profile.liveliness_lease_duration),
                avoid_ros_namespace_conventions=profile.avoid_ros_namespace_conventions)
+
+
+def reader_qos(qos: QoSProfile) -> QoSProfile:
+    """A recording's subscription of a topic published with `qos`: the same, keeping at least
+    RECORD_DEPTH messages. A burst (a sweep's rows) comes faster than the executor takes each,
+    and a reader as deep as the latched design's (1) would keep only the newest of it."""
+    return QoSProfile(history=qos.history, depth=max(qos.depth, RECORD_DEPTH),
+                      reliability=qos.reliability, durability=qos.durability)
 
 
 def type_name(msg_type) -> str:
@@ -133,7 +144,8 @@ class Recorder:
                 topic, type_name(msg_type), typestore=store, serialization_format="cdr",
                 offered_qos_profiles=[offered_qos(qos)])
             self._subscriptions.append(node.create_subscription(
-                msg_type, topic, functools.partial(self._write, connection), qos, raw=True))
+                msg_type, topic, functools.partial(self._write, connection), reader_qos(qos),
+                raw=True))
             self.counts[topic] = 0
 
     def wait_matched(self, timeout_sec: float,

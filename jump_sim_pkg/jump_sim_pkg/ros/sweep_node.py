@@ -23,8 +23,8 @@ from jump_design_pkg import model
 from jump_stack_pkg import diagnostics
 from jump_design_pkg.convert import constants_from_msg, design_msg_from_report, motor_from_msg
 from jump_stack_pkg.runtime import run_node
-from jump_stack_pkg.wire import (ACTION_QOS, DESIGN_QOS, DESIGN_TOPIC, RESULT_QOS, RESULT_TOPIC,
-                                  SWEEP_ACTION, SWEEP_ID_PREFIX)
+from jump_stack_pkg.wire import (ACTION_QOS, DESIGN_TOPIC, RESULT_QOS, RESULT_TOPIC,
+                                  SWEEP_ACTION, SWEEP_DESIGN_QOS, SWEEP_ID_PREFIX)
 from jump_msgs_defs.action import SimulateSweep
 from jump_msgs_defs.msg import Design as DesignMsg
 from jump_msgs_defs.msg import JumpResult, SimSettings
@@ -69,7 +69,7 @@ class SweepNode(Node):
             description="most local Dask workers a goal (or the workers parameter) may ask "
                         "for; default: this machine's cores (each worker holds some 200 MB)",
             integer_range=[IntegerRange(from_value=1, to_value=sweep.MAX_WORKERS)]))
-        self._design_pub = self.create_publisher(DesignMsg, DESIGN_TOPIC, DESIGN_QOS)
+        self._design_pub = self.create_publisher(DesignMsg, DESIGN_TOPIC, SWEEP_DESIGN_QOS)
         self._result_pub = self.create_publisher(JumpResult, RESULT_TOPIC, RESULT_QOS)
         self._one_at_a_time = threading.Lock()
         self._goal_count = 0
