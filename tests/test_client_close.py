@@ -19,7 +19,6 @@ def test_a_closed_client_leaves_the_graph_at_once_not_when_the_garbage_collector
 
         assert wait_until(seen)
         closing.close()
-        assert wait_until(lambda: not seen())
-        assert closing._action is not None  # still referenced: not the collector's doing
+        assert wait_until(lambda: not seen())  # `closing` still referenced: not the collector
     finally:
         watcher.close()

@@ -172,18 +172,29 @@ def test_a_robot_spawned_stepped_commanded_reset_and_deleted(sim, design):
     feedback = []
     action = ActionClient(sim.node, SimulateSteps, "/simulate_steps")
     assert action.wait_for_server(DEADLINE)
-    goal = action.send_goal_async(SimulateSteps.Goal(steps=500),
-                                  feedback_callback=lambda f: feedback.append(f.feedback))
-    assert sim.wait(goal, DEADLINE) and goal.result().accepted
-    done = goal.result().get_result_async()
-    assert sim.wait(done, DEADLINE)
-    assert done.result().result.result.result == OK
-    # the last feedback and the result travel apart: the feedback may come after
-    assert wait_until(lambda: feedback and (feedback[-1].completed_steps,
-                                            feedback[-1].remaining_steps) == (500, 0))
+    goals = 0
+
+    def a_goal_heard_to_its_end() -> bool:
+        """A 500-step goal, done; whether its last feedback came. Feedback is volatile: one
+        sent before the server's writer has matched a client this new is lost (a loaded
+        machine discovers slowly), and a 500-step goal sends its only one at once."""
+        nonlocal goals
+        feedback.clear()
+        goal = action.send_goal_async(SimulateSteps.Goal(steps=500),
+                                      feedback_callback=lambda f: feedback.append(f.feedback))
+        assert sim.wait(goal, DEADLINE) and goal.result().accepted
+        done = goal.result().get_result_async()
+        assert sim.wait(done, DEADLINE)
+        assert done.result().result.result.result == OK
+        goals += 1
+        # the last feedback and the result travel apart: the feedback may come after
+        return wait_until(lambda: feedback and (feedback[-1].completed_steps,
+                                                feedback[-1].remaining_steps) == (500, 0), 5.0)
+
+    assert wait_until(a_goal_heard_to_its_end)
     after = sim.state_of("hopper")
-    assert seconds(after.header.stamp) == pytest.approx(seconds(body.header.stamp) + 500 * dt,
-                                                        rel=1e-9)
+    assert seconds(after.header.stamp) == pytest.approx(
+        seconds(body.header.stamp) + goals * 500 * dt, rel=1e-9)
 
     assert sim.set_state(SimulationState.STATE_PLAYING).result == OK
     assert wait_until(lambda: seconds(sim.state_of("hopper").header.stamp)

@@ -357,7 +357,8 @@ def test_goals_queue_in_order_and_the_node_answers_while_they_run(start_stack, s
     handles[4].cancel_goal_async()
     assert publish_rate(10.0) == 100.0
     assert not results[0].done(), "the parameter answer waited for the first run"
-    assert wait_until(lambda: all(result.done() for result in results))
+    # done is set before the done callbacks run: wait for the callbacks' records too
+    assert wait_until(lambda: len(arrived) == len(results))
     runs = [result.result().result.result for result in results]
     assert [run.status for run in runs] == [JumpResult.STATUS_OK] * 4 + [
         JumpResult.STATUS_CANCELLED, JumpResult.STATUS_OK]

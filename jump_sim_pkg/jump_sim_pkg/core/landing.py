@@ -24,7 +24,8 @@ BRAKE_GAIN = 50.0  # [-]
 # its error on an exponential decay is (h / tau)^5 / 120 a step, 1e-5 here.
 BRAKE_TIME_STEPS = 4.0  # [-]
 # While the brake's held stretches wait for the leg to rest (until_settled), it is looked at
-# every this many steps, on a grid counted from the impact's end as every check is.
+# every this many steps, on a grid counted in steps as every check is (from the impact's end,
+# and from a held stretch's).
 HOLD_CHECK_STEPS = 32  # [-]
 
 
@@ -48,7 +49,7 @@ class LandingRun:
         while coarse and (left := sim.time_to_touchdown() - margin) > 0.0:
             self.stepper.flight_step(max(int(left / sim.timestep()), 1))
             if sim.ground_force() > 0.0:
-                raise Diverged("the foot reached the ground within one flight step")
+                raise Diverged("the foot reached the ground within a call of flight steps")
         sim.use_flight_steps(False)
         if coarse:  # the stop and the actuator's hold again (see flight())
             sim.unlock_stroke()
@@ -178,7 +179,7 @@ class LandingRun:
 
     def mid_braking(self, gain: float) -> float:
         """RK4 with the leg held (as in mid_stroke) while the brake alone slows the body far
-        from the lower end stop: until its speed is that of rest, or FINE_APPROACH_CONTACT_TIMES
+        from the lower end stop: until its speed is 1/e of rest's, or FINE_APPROACH_CONTACT_TIMES
         before the body could reach the stop; the fine steps then resume (and see the robot
         settle). gain: the brake's [scaled force per speed]. The peak leg load [scaled]."""
         sim = self.sim
@@ -212,4 +213,5 @@ class LandingRun:
             held = True
         if held:  # the brake carries less than when the leg was held: its contact eases
             ease_leg(sim)
+            self.quiet_since = None  # the held stretch is not a quiet the fine steps saw
         return peak

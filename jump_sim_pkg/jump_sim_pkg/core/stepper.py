@@ -19,7 +19,8 @@ from jump_sim_pkg.core.simulation import JumpSimulation
 # Steps taken in C between state samples while no event is near, at most [-]; also how often
 # the periodic checks run (divergence, cancel, real-time pacing, run limits): every CHUNK_STEPS
 # steps, or every CHUNK_STEPS fine steps' worth of sim time, whichever comes first (a coarse
-# flight step is a hundredth of sqrt(l/g): 256 of them would leave a whole flight unpaced).
+# flight step is a hundredth of sqrt(l/g): 256 of them would leave a whole flight unpaced, so
+# a C call of them ends where that time falls, flight_step).
 CHUNK_STEPS = 256  # [-]
 # Most steps one run may take: a robot whose time scales need more is refused rather than
 # left to run for hours.
@@ -178,8 +179,10 @@ class Stepper:
         read()
 
     def flight_step(self, most: int = 1) -> None:
-        """Up to `most` steps in one C call (chunk_size), counted as coarse flight steps too."""
-        steps = self.chunk_size(most)
+        """Up to `most` steps in one C call (chunk_size), counted as coarse flight steps too;
+        the call ends by the time of the next periodic checks."""
+        due = math.ceil((self.next_housekeeping_time - self._data.time) / self._opt.timestep)
+        steps = self.chunk_size(min(most, max(due, 1)))
         self.step(steps)
         self.flight_steps += steps
 
